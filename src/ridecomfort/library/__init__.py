@@ -1,0 +1,1 @@
+"""ridecomfort.library."""
