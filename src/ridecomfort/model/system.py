@@ -1,0 +1,209 @@
+"""The assembled linear ride model: mass, damping and stiffness with named inputs and outputs.
+
+Equations of motion, with ``q`` the DOFs and ``u`` the prescribed input displacements:
+
+.. math::
+
+    M \\ddot q + C \\dot q + K q = B_d u + B_v \\dot u + f_g
+
+Every output is linear in the motion and the inputs:
+
+.. math::
+
+    y = Y_d q + Y_v \\dot q + Y_a \\ddot q + D_d u + D_v \\dot u
+
+so displacement, velocity and acceleration of any DOF or point, and the deflection and force
+of every element, come from the same five matrices.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass, field
+from functools import cached_property
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ridecomfort.errors import ModelError, unknown
+
+Array = NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class StateSpace:
+    """First-order form ``x' = A x + B w``, ``y = C x + D w``.
+
+    The state is ``x = [q, q']`` and the input ``w = [u, u']``: input displacements then input
+    velocities (as in the quarter-truck seed's state vector, where road displacement and
+    velocity are both inputs); this keeps acceleration outputs proper when tyres have damping.
+    """
+
+    A: Array
+    B: Array
+    C: Array
+    D: Array
+    states: tuple[str, ...]
+    inputs: tuple[str, ...]
+    outputs: tuple[str, ...]
+
+
+@dataclass(frozen=True, eq=False)
+class LinearSystem:
+    """A linear ride model ready for modal, frequency-domain and time-domain solvers.
+
+    Attributes
+    ----------
+    dofs
+        DOF names (``cabin.z``, ``cabin.pitch`` ...), the order of the matrices.
+    inputs
+        Input names (road or track contact points).
+    outputs
+        Output channel names (``seat.z.acc``, ``cabin@driver.z.acc``,
+        ``front_tyre.deflection``, ``front_tyre.force`` ...).
+    M, C, K
+        Mass [kg, kg m^2], damping [N s/m ...] and stiffness [N/m ...] matrices, symmetric.
+    input_stiffness, input_damping
+        ``B_d`` and ``B_v``: generalised force per unit input displacement [N/m] and per unit
+        input velocity [N s/m], shape (n_dofs, n_inputs).
+    output_displacement, output_velocity, output_acceleration
+        ``Y_d``, ``Y_v``, ``Y_a``, shape (n_outputs, n_dofs).
+    feedthrough_displacement, feedthrough_velocity
+        ``D_d``, ``D_v``, shape (n_outputs, n_inputs).
+    gravity_load
+        Generalised force of gravity on the DOFs [N, N m].
+    input_positions
+        Position of each input in the vehicle frame [m], shape (n_inputs, 3).
+    """
+
+    name: str
+    dofs: tuple[str, ...]
+    inputs: tuple[str, ...]
+    outputs: tuple[str, ...]
+    M: Array
+    C: Array
+    K: Array
+    input_stiffness: Array
+    input_damping: Array
+    output_displacement: Array
+    output_velocity: Array
+    output_acceleration: Array
+    feedthrough_displacement: Array
+    feedthrough_velocity: Array
+    gravity_load: Array
+    input_positions: Array
+    #: output name -> what it is, for tables and plots ("acceleration [m/s^2]" ...)
+    output_units: dict[str, str] = field(default_factory=dict, repr=False)
+
+    @property
+    def n_dofs(self) -> int:
+        return len(self.dofs)
+
+    @cached_property
+    def _output_lookup(self) -> dict[str, int]:
+        return {name: index for index, name in enumerate(self.outputs)}
+
+    @cached_property
+    def _input_lookup(self) -> dict[str, int]:
+        return {name: index for index, name in enumerate(self.inputs)}
+
+    def output_indices(self, names: Iterable[str] | None) -> list[int]:
+        """Indices of named outputs (all outputs for ``None``); ModelError if unknown."""
+        if names is None:
+            return list(range(len(self.outputs)))
+        if isinstance(names, str):
+            names = [names]
+        indices = []
+        for name in names:
+            if name not in self._output_lookup:
+                raise ModelError(unknown("output", name, self.outputs), source=self.name)
+            indices.append(self._output_lookup[name])
+        return indices
+
+    def input_indices(self, names: Iterable[str] | None) -> list[int]:
+        """Indices of named inputs (all inputs for ``None``); ModelError if unknown."""
+        if names is None:
+            return list(range(len(self.inputs)))
+        if isinstance(names, str):
+            names = [names]
+        indices = []
+        for name in names:
+            if name not in self._input_lookup:
+                raise ModelError(unknown("input", name, self.inputs), source=self.name)
+            indices.append(self._input_lookup[name])
+        return indices
+
+    @cached_property
+    def mass_inverse(self) -> Array:
+        return np.linalg.inv(self.M)
+
+    def state_space(
+        self, outputs: Sequence[str] | None = None, inputs: Sequence[str] | None = None
+    ) -> StateSpace:
+        """The first-order form with state ``[q, q']`` and input ``[u, u']``.
+
+        Parameters
+        ----------
+        outputs, inputs
+            Names to keep (all by default).
+        """
+        out = self.output_indices(outputs)
+        inp = self.input_indices(inputs)
+        n = self.n_dofs
+        m_inv = self.mass_inverse
+        a_matrix = np.block([[np.zeros((n, n)), np.eye(n)], [-m_inv @ self.K, -m_inv @ self.C]])
+        forcing = np.hstack([self.input_stiffness[:, inp], self.input_damping[:, inp]])
+        b_matrix = np.vstack([np.zeros((n, 2 * len(inp))), m_inv @ forcing])
+        acceleration = self.output_acceleration[out]
+        c_matrix = (
+            np.hstack([self.output_displacement[out], self.output_velocity[out]])
+            + acceleration @ a_matrix[n:]
+        )
+        d_matrix = (
+            np.hstack(
+                [
+                    self.feedthrough_displacement[np.ix_(out, inp)],
+                    self.feedthrough_velocity[np.ix_(out, inp)],
+                ]
+            )
+            + acceleration @ b_matrix[n:]
+        )
+        input_names = tuple(self.inputs[i] for i in inp)
+        return StateSpace(
+            A=a_matrix,
+            B=b_matrix,
+            C=c_matrix,
+            D=d_matrix,
+            states=tuple(self.dofs) + tuple(f"{dof}.vel" for dof in self.dofs),
+            inputs=input_names + tuple(f"{name}.vel" for name in input_names),
+            outputs=tuple(self.outputs[i] for i in out),
+        )
+
+    def to_control(self, outputs: Sequence[str] | None = None, inputs: Sequence[str] | None = None):
+        """The state-space model as a ``control.StateSpace`` with named signals.
+
+        Requires python-control (``pip install ridecomfort[control]``). Inputs are the input
+        displacements then velocities, as in :meth:`state_space`. python-control does not
+        allow '.' in signal names, so ``seat.z.acc`` becomes ``seat_z_acc`` there.
+        """
+        try:
+            import control
+        except ImportError as error:  # pragma: no cover - depends on the environment
+            raise ModelError(
+                "python-control is not installed: pip install 'ridecomfort[control]'"
+            ) from error
+        space = self.state_space(outputs, inputs)
+
+        def labels(names):
+            return [name.replace(".", "_") for name in names]
+
+        return control.ss(
+            space.A,
+            space.B,
+            space.C,
+            space.D,
+            states=labels(space.states),
+            inputs=labels(space.inputs),
+            outputs=labels(space.outputs),
+            name=self.name,
+        )

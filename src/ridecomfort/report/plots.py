@@ -1,0 +1,53 @@
+"""Figures: Bode plots of frequency responses (matplotlib, imported only when plotting)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+
+def _pyplot():
+    import matplotlib
+
+    matplotlib.use("Agg")  # files only; no display needed
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def bode_plot(frf, path: str | Path, title: str | None = None) -> Path:
+    """Write magnitude [dB] and phase [deg] of every path of a FrequencyResponse.
+
+    Parameters
+    ----------
+    frf
+        A :class:`~ridecomfort.solve.frequency.FrequencyResponse`.
+    path
+        Output file; its suffix (.png, .svg, .pdf) sets the format.
+    """
+    plt = _pyplot()
+    figure, (magnitude_axes, phase_axes) = plt.subplots(
+        2, 1, sharex=True, figsize=(8, 6.5), constrained_layout=True
+    )
+    magnitude, phase = frf.magnitude_db, frf.phase_deg
+    for i, output in enumerate(frf.outputs):
+        for j, input_ in enumerate(frf.inputs):
+            label = f"{output} / {input_}"
+            magnitude_axes.semilogx(frf.f, magnitude[:, i, j], label=label)
+            # principal value keeps paths comparable on one axis
+            phase_axes.semilogx(frf.f, (phase[:, i, j] + 180.0) % 360.0 - 180.0, label=label)
+    magnitude_axes.axhline(0.0, color="0.6", linewidth=0.8)
+    magnitude_axes.set_ylabel("magnitude [dB]")
+    phase_axes.set_ylabel("phase [deg]")
+    phase_axes.set_xlabel("frequency [Hz]")
+    phase_axes.set_yticks(np.arange(-180, 181, 90))
+    for axes in (magnitude_axes, phase_axes):
+        axes.grid(True, which="both", alpha=0.3)
+    magnitude_axes.legend(fontsize="small")
+    if title:
+        magnitude_axes.set_title(title)
+    path = Path(path)
+    figure.savefig(path, dpi=120)
+    plt.close(figure)
+    return path

@@ -1,0 +1,308 @@
+"""Frequency response (transmissibility) of a LinearSystem, vectorised over frequency.
+
+The response is given per unit *displacement* of each input; the input's velocity follows
+as ``j omega`` times it, so tyre and input damping are included:
+
+.. math::
+
+    H(\\omega) = C (j\\omega I - A)^{-1} (B_d + j\\omega B_v) + D_d + j\\omega D_v
+
+Two evaluations, which agree to rounding error (a test checks it):
+
+``"modal"`` (fast)
+    Diagonalise ``A = V \\Lambda V^{-1}`` once; then every frequency costs only a scaling by
+    ``1 / (j omega - lambda_k)`` and one matrix product, vectorised over the grid.
+``"direct"``
+    Solve ``(K - omega^2 M + j omega C) Q = B_d + j omega B_v`` at every frequency (batched
+    LAPACK). Used when ``A`` is defective or its eigenvectors are ill-conditioned (rigid-body
+    modes, repeated modes).
+
+``method="auto"`` uses the modal evaluation and checks it against the direct solve at a few
+frequencies of the grid (spread over it and at the least damped modes); if they differ by
+more than :data:`AUTO_CHECK_TOLERANCE` of the path's largest value there, it falls back to
+the direct solve for the whole grid. The modal result is accurate relative to a path's peak
+(about 1e-10 for the bundled models); far down a steep roll-off, 10^-8 of the peak and
+below, its *relative* accuracy degrades; use ``method="direct"`` to plot such depths.
+"""
+
+from __future__ import annotations
+
+import csv
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Literal
+
+import numpy as np
+import scipy.linalg
+from numpy.typing import ArrayLike, NDArray
+
+from ridecomfort.errors import ModelError
+from ridecomfort.model.system import LinearSystem
+
+AUTO_CHECK_TOLERANCE = 1e-8
+#: frequencies per block, to bound memory for large models and long grids
+BLOCK = 2048
+
+
+@dataclass(frozen=True)
+class FrequencyResponse:
+    """Complex frequency response with named inputs and outputs.
+
+    Attributes
+    ----------
+    f
+        Frequencies [Hz], shape (n_f,).
+    H
+        Complex response per unit input displacement, shape (n_f, n_outputs, n_inputs); an
+        acceleration output per input displacement is in (m/s^2)/m.
+    outputs, inputs
+        Names of the rows and columns.
+    """
+
+    f: NDArray[np.float64]
+    H: NDArray[np.complex128]
+    outputs: tuple[str, ...]
+    inputs: tuple[str, ...]
+
+    def __getitem__(self, key: tuple[str, str]) -> NDArray[np.complex128]:
+        """``frf["seat.z.acc", "road"]``: the response of one path, shape (n_f,)."""
+        output, input_ = key
+        return self.H[
+            :,
+            self._index(self.outputs, output, "output"),
+            self._index(self.inputs, input_, "input"),
+        ]
+
+    @staticmethod
+    def _index(names: Sequence[str], name: str, kind: str) -> int:
+        from ridecomfort.errors import unknown
+
+        if name not in names:
+            raise ModelError(unknown(kind, name, names))
+        return list(names).index(name)
+
+    @property
+    def magnitude(self) -> NDArray[np.float64]:
+        return np.abs(self.H)
+
+    @property
+    def magnitude_db(self) -> NDArray[np.float64]:
+        """``20 log10 |H|`` [dB]."""
+        with np.errstate(divide="ignore"):
+            return 20.0 * np.log10(np.abs(self.H))
+
+    @property
+    def phase_deg(self) -> NDArray[np.float64]:
+        """Phase [deg], unwrapped along frequency."""
+        return np.degrees(np.unwrap(np.angle(self.H), axis=0))
+
+    def peak(self, output: str, input_: str) -> tuple[float, float]:
+        """Frequency [Hz] and magnitude of the largest ``|H|`` of a path on the grid,
+        refined by a parabola through the three grid points around it (in log f, dB)."""
+        magnitude = np.abs(self[output, input_])
+        index = int(np.argmax(magnitude))
+        if 0 < index < len(self.f) - 1 and np.all(self.f[index - 1 : index + 2] > 0):
+            x = np.log(self.f[index - 1 : index + 2])
+            y = 20 * np.log10(magnitude[index - 1 : index + 2])
+            curvature, slope, _ = np.polyfit(x - x[1], y, 2)
+            if curvature < 0:
+                offset = -slope / (2 * curvature)
+                peak_db = float(np.polyval([curvature, slope, y[1]], offset))
+                return float(np.exp(x[1] + offset)), 10 ** (peak_db / 20)
+        return float(self.f[index]), float(magnitude[index])
+
+    def crossings(self, output: str, input_: str, level: float = 1.0) -> NDArray[np.float64]:
+        """Frequencies [Hz] where ``|H|`` crosses `level` (1 = 0 dB), interpolated linearly
+        in log frequency and dB between grid points."""
+        magnitude = np.abs(self[output, input_])
+        with np.errstate(divide="ignore"):
+            excess = 20 * np.log10(magnitude) - 20 * np.log10(level)
+        sign_change = np.flatnonzero(np.diff(np.sign(excess)) != 0)
+        result = []
+        for i in sign_change:
+            x0, x1 = np.log(self.f[i]), np.log(self.f[i + 1])
+            y0, y1 = excess[i], excess[i + 1]
+            result.append(np.exp(x0 - y0 * (x1 - x0) / (y1 - y0)))
+        return np.array(result)
+
+    def to_csv(self, path: str | Path) -> None:
+        """Write f, then magnitude [dB] and phase [deg] of every path, one row per
+        frequency."""
+        magnitude, phase = self.magnitude_db, self.phase_deg
+        with open(path, "w", newline="", encoding="utf-8") as stream:
+            writer = csv.writer(stream)
+            header = ["f_hz"]
+            for output in self.outputs:
+                for input_ in self.inputs:
+                    header += [f"{output}/{input_} magnitude_db", f"{output}/{input_} phase_deg"]
+            writer.writerow(header)
+            for row in range(len(self.f)):
+                values = [f"{self.f[row]:.9g}"]
+                for i in range(len(self.outputs)):
+                    for j in range(len(self.inputs)):
+                        values += [f"{magnitude[row, i, j]:.9g}", f"{phase[row, i, j]:.9g}"]
+                writer.writerow(values)
+
+
+def _check_grid(f: ArrayLike) -> NDArray[np.float64]:
+    grid = np.atleast_1d(np.asarray(f, dtype=float))
+    if grid.ndim != 1 or grid.size == 0:
+        raise ModelError("frequency grid must be a non-empty 1-D array [Hz]")
+    if not np.all(np.isfinite(grid)):
+        raise ModelError("frequency grid contains NaN or inf")
+    if np.any(grid < 0):
+        raise ModelError("frequencies must be >= 0 Hz")
+    return grid
+
+
+def _direct(system: LinearSystem, f, out, inp, velocity: bool) -> NDArray[np.complex128]:
+    omega = 2 * np.pi * f
+    response = np.empty((len(f), len(out), len(inp)), dtype=complex)
+    y_d, y_v, y_a = (
+        system.output_displacement[out],
+        system.output_velocity[out],
+        system.output_acceleration[out],
+    )
+    d_d = system.feedthrough_displacement[np.ix_(out, inp)]
+    d_v = system.feedthrough_velocity[np.ix_(out, inp)]
+    b_d, b_v = system.input_stiffness[:, inp], system.input_damping[:, inp]
+    if not velocity:
+        b_v, d_v = np.zeros_like(b_v), np.zeros_like(d_v)
+    for start in range(0, len(f), BLOCK):
+        w = omega[start : start + BLOCK][:, None, None]
+        dynamic_stiffness = system.K - w**2 * system.M + 1j * w * system.C
+        forcing = b_d + 1j * w * b_v
+        try:
+            motion = np.linalg.solve(dynamic_stiffness, forcing)
+        except np.linalg.LinAlgError:
+            raise ModelError(
+                "the dynamic stiffness is singular at a grid frequency (a rigid-body mode at "
+                "0 Hz, or an undamped mode exactly on the grid): move the grid off it"
+            ) from None
+        output_map = y_d + 1j * w * y_v - w**2 * y_a
+        response[start : start + BLOCK] = output_map @ motion + d_d + 1j * w * d_v
+    return response
+
+
+def _modal(
+    system: LinearSystem, f, out, inp, velocity: bool
+) -> tuple[NDArray[np.complex128] | None, NDArray[np.complex128]]:
+    """Modal evaluation and the poles; ``None`` if the eigenvector basis is unusable."""
+    names_out = [system.outputs[i] for i in out]
+    names_in = [system.inputs[i] for i in inp]
+    space = system.state_space(outputs=names_out, inputs=names_in)
+    m = len(inp)
+    poles, vectors = scipy.linalg.eig(space.A)
+    if not np.all(np.isfinite(poles)) or np.linalg.cond(vectors) > 1e10:
+        return None, poles
+    projected = np.linalg.solve(vectors, space.B)  # V^-1 [B_d, B_v]
+    w_d, w_v = projected[:, :m], projected[:, m:]
+    c_v = space.C @ vectors
+    d_d, d_v = space.D[:, :m], space.D[:, m:]
+    if not velocity:
+        w_v, d_v = np.zeros_like(w_v), np.zeros_like(d_v)
+    s_all = 2j * np.pi * f
+    response = np.empty((len(f), len(out), m), dtype=complex)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        for start in range(0, len(f), BLOCK):
+            s = s_all[start : start + BLOCK]
+            resolvent = 1.0 / (s[:, None] - poles[None, :])  # (n_f, n_states)
+            modal_input = resolvent[:, :, None] * (w_d[None] + s[:, None, None] * w_v[None])
+            response[start : start + BLOCK] = c_v @ modal_input + d_d + s[:, None, None] * d_v
+    if not np.all(np.isfinite(response)):
+        return None, poles
+    return response, poles
+
+
+def _probe_indices(grid: NDArray[np.float64], poles: NDArray[np.complex128]) -> NDArray[np.intp]:
+    """Grid points for the modal-vs-direct check: five spread over the grid and the points
+    nearest the natural frequencies of the four least damped modes, where paths peak."""
+    spread = np.linspace(0, len(grid) - 1, 5).round().astype(int)
+    oscillating = poles[poles.imag > 0]
+    least_damped = oscillating[np.argsort(-oscillating.real / np.abs(oscillating))][:4]
+    peaks = [int(np.argmin(np.abs(grid - abs(pole) / (2 * np.pi)))) for pole in least_damped]
+    return np.unique(np.concatenate([spread, np.array(peaks, dtype=int)]))
+
+
+def frequency_response(
+    system: LinearSystem,
+    f: ArrayLike,
+    inputs: Sequence[str] | None = None,
+    outputs: Sequence[str] | None = None,
+    method: Literal["auto", "modal", "direct"] = "auto",
+    input_velocity: bool = True,
+) -> FrequencyResponse:
+    """Complex frequency response from inputs to outputs on a frequency grid.
+
+    Parameters
+    ----------
+    system
+        The assembled model.
+    f
+        Frequencies [Hz], any grid (need not be uniform).
+    inputs, outputs
+        Names (all by default). ``outputs`` may be any of ``system.outputs``:
+        ``"seat.z.acc"``, ``"cabin@driver.z.disp"``, ``"tyre.force"`` ...
+    method
+        ``"auto"`` (modal, checked), ``"modal"`` or ``"direct"`` (see the module notes).
+    input_velocity
+        Include the input velocity ``j omega u`` (forces through input damping such as
+        tyre damping). ``False`` gives the response to the displacement channel alone, as
+        a state-space model with separate displacement and velocity inputs shows it when
+        only the displacement channel is plotted (the quarter-truck seed's Bode plot of
+        chassis acceleration is of that kind; see tests/solve/test_frequency.py).
+
+    Returns
+    -------
+    FrequencyResponse
+        ``.H`` of shape (len(f), n_outputs, n_inputs), per unit input displacement [m].
+    """
+    grid = _check_grid(f)
+    out = system.output_indices(outputs)
+    inp = system.input_indices(inputs)
+    if method not in ("auto", "modal", "direct"):
+        raise ModelError(f"unknown method '{method}'; valid: auto, modal, direct")
+    response = None
+    if method in ("auto", "modal") and out and inp:
+        response, poles = _modal(system, grid, out, inp, input_velocity)
+        if response is None and method == "modal":
+            raise ModelError(
+                "modal evaluation impossible: the system matrix is defective or its "
+                "eigenvectors are ill-conditioned (rigid-body or repeated modes); use "
+                "method='direct'"
+            )
+        if response is not None and method == "auto":
+            probe = _probe_indices(grid, poles)
+            reference = _direct(system, grid[probe], out, inp, input_velocity)
+            scale = np.maximum(np.abs(reference).max(axis=0, keepdims=True), 1e-300)
+            if np.max(np.abs(response[probe] - reference) / scale) > AUTO_CHECK_TOLERANCE:
+                response = None
+    if response is None:
+        response = _direct(system, grid, out, inp, input_velocity)
+    return FrequencyResponse(
+        f=grid,
+        H=response,
+        outputs=tuple(system.outputs[i] for i in out),
+        inputs=tuple(system.inputs[i] for i in inp),
+    )
+
+
+def transfer_zeros(system: LinearSystem, input_: str, output: str) -> NDArray[np.complex128]:
+    """Zeros [rad/s] of one SISO path, per unit input displacement.
+
+    They are the finite generalised eigenvalues of the Rosenbrock system matrix
+    ``[[sI - A, -(b_d + s b_v)], [c, d_d + s d_v]]``, which is linear in ``s``: its
+    determinant is ``det(sI - A) H(s)``. The poles are ``system``'s eigenvalues (see
+    :func:`ridecomfort.modal_analysis`).
+    """
+    space = system.state_space(outputs=[output], inputs=[input_])
+    n = space.A.shape[0]
+    b_d, b_v = space.B[:, :1], space.B[:, 1:]
+    d_d, d_v = space.D[:, :1], space.D[:, 1:]
+    e_matrix = np.block([[np.eye(n), -b_v], [np.zeros((1, n)), d_v]])
+    f_matrix = np.block([[space.A, b_d], [-space.C, -d_d]])
+    alpha, beta = scipy.linalg.eig(f_matrix, e_matrix, right=False, homogeneous_eigvals=True)
+    finite = np.abs(beta) > 1e-9 * np.maximum(np.abs(alpha), 1.0)
+    zeros = alpha[finite] / beta[finite]
+    return zeros[np.argsort(np.abs(zeros))]

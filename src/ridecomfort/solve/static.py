@@ -1,0 +1,74 @@
+"""Static equilibrium under gravity: the deflection and preload of every element."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.linalg
+from numpy.typing import NDArray
+
+from ridecomfort.errors import ModelError
+from ridecomfort.model.system import LinearSystem
+
+
+@dataclass(frozen=True)
+class StaticResult:
+    """Static equilibrium of a model under gravity (inputs at zero).
+
+    Attributes
+    ----------
+    dofs
+        DOF names.
+    displacement
+        Static displacement of each DOF from the model's reference geometry [m, rad];
+        negative z is downwards.
+    outputs
+        Static value of every displacement-like output by name: ``*.disp`` channels,
+        ``element.deflection`` [m] (positive when end ``a`` moves along the element's
+        direction relative to end ``b``; a spring carrying a body above it is compressed,
+        so negative) and ``element.force`` [N] (preload).
+    """
+
+    dofs: tuple[str, ...]
+    displacement: NDArray[np.float64]
+    outputs: dict[str, float]
+
+    def deflection(self, element: str) -> float:
+        """Static deflection of an element [m] (see ``outputs``)."""
+        return self.outputs[f"{element}.deflection"]
+
+    def force(self, element: str) -> float:
+        return self.outputs[f"{element}.force"]
+
+
+def static_equilibrium(system: LinearSystem) -> StaticResult:
+    """Solve ``K q = f_g`` for the static position under gravity.
+
+    Raises
+    ------
+    ModelError
+        If gravity acts along a free (rigid-body) motion, so no equilibrium exists.
+    """
+    stiffness, load = system.K, system.gravity_load
+    eigenvalues, vectors = scipy.linalg.eigh(stiffness, system.M)
+    scale = max(float(np.max(np.abs(eigenvalues))), 1.0)
+    free = eigenvalues < 1e-10 * scale
+    if np.any(free):
+        modal_load = vectors[:, free].T @ load
+        if np.any(np.abs(modal_load) > 1e-9 * max(np.abs(load).max(), 1.0)):
+            raise ModelError(
+                "no static equilibrium: gravity acts along a free rigid-body motion (a body or "
+                "group of bodies is not supported vertically)",
+                source=system.name,
+            )
+        displacement = np.linalg.lstsq(stiffness, load, rcond=None)[0]
+    else:
+        displacement = np.linalg.solve(stiffness, load)
+    values = system.output_displacement @ displacement
+    outputs = {
+        name: float(value)
+        for name, value in zip(system.outputs, values, strict=True)
+        if name.endswith((".disp", ".deflection", ".force"))
+    }
+    return StaticResult(system.dofs, displacement, outputs)
