@@ -18,7 +18,7 @@ from ridecomfort.model.kinematics import (
     rotation_matrix,
 )
 from ridecomfort.model.schema import ModelSpec
-from ridecomfort.model.system import LinearSystem
+from ridecomfort.model.system import LinearSystem, NonlinearForce
 
 QUANTITIES = ("disp", "vel", "acc")
 _UNITS = {
@@ -93,6 +93,7 @@ def assemble(spec: ModelSpec) -> LinearSystem:
 
     names: list[str] = []
     units: dict[str, str] = {}
+    nonlinear: list[NonlinearForce] = []
     rows_d, rows_v, rows_a, feed_d, feed_v = [], [], [], [], []
 
     def add_output(name, unit, disp=None, vel=None, acc=None, input_d=None, input_v=None):
@@ -154,6 +155,8 @@ def assemble(spec: ModelSpec) -> LinearSystem:
                 input_d=k * g_u,
                 input_v=c * g_u,
             )
+            if coordinate.law is not None:
+                nonlinear.append(NonlinearForce(label, g_q, g_u, coordinate.law))
 
     def stack(rows, width):
         return np.array(rows).reshape(len(rows), width)
@@ -178,4 +181,5 @@ def assemble(spec: ModelSpec) -> LinearSystem:
             n_inputs, 3
         ),
         output_units=units,
+        nonlinear=tuple(nonlinear),
     )

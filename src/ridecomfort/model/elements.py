@@ -27,6 +27,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -73,6 +74,9 @@ class DeflectionCoordinate:
 
     ``suffix`` names it among the element's coordinates (``""`` for one, ``".x"`` ... for
     a bushing); ``rotational`` means the ends' rotations, not translations, are compared.
+    ``law``, if given, is a nonlinear force law whose force adds to ``k delta + c delta'``
+    (see :mod:`ridecomfort.model.nonlinear`): the linear solvers refuse it unless asked to
+    linearise, the nonlinear time solver evaluates it.
     """
 
     suffix: str
@@ -82,6 +86,7 @@ class DeflectionCoordinate:
     stiffness: float
     damping: float
     rotational: bool = False
+    law: Any = None
 
 
 @dataclass(frozen=True)

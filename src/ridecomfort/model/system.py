@@ -19,7 +19,7 @@ of every element, come from the same five matrices.
 from __future__ import annotations
 
 from collections.abc import Iterable, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from functools import cached_property
 
 import numpy as np
@@ -46,6 +46,30 @@ class StateSpace:
     states: tuple[str, ...]
     inputs: tuple[str, ...]
     outputs: tuple[str, ...]
+
+
+@dataclass(frozen=True, eq=False)
+class NonlinearForce:
+    """A nonlinear force law acting on one element deflection coordinate.
+
+    The deflection is ``delta = G q + G_u u``; the law's force ``F(delta, delta')`` adds to
+    the element's linear ``k delta + c delta'`` and acts on the DOFs as ``-G^T F``.
+
+    Attributes
+    ----------
+    name
+        Element (and coordinate suffix) name: its ``.force`` output includes the law.
+    deflection_row, input_row
+        ``G`` (n_dofs,) and ``G_u`` (n_inputs,).
+    law
+        Object with ``force(deflection, velocity) -> (force, d_force/d_deflection,
+        d_force/d_velocity)``, vectorised, and ``describe() -> str``.
+    """
+
+    name: str
+    deflection_row: Array
+    input_row: Array
+    law: object
 
 
 @dataclass(frozen=True, eq=False)
@@ -94,6 +118,49 @@ class LinearSystem:
     input_positions: Array
     #: output name -> what it is, for tables and plots ("acceleration [m/s^2]" ...)
     output_units: dict[str, str] = field(default_factory=dict, repr=False)
+    #: nonlinear force laws on element deflections; empty for a linear model
+    nonlinear: tuple[NonlinearForce, ...] = ()
+
+    @property
+    def is_linear(self) -> bool:
+        return not self.nonlinear
+
+    def linearised(self) -> LinearSystem:
+        """The system with each nonlinear law replaced by its tangent at zero dynamic
+        deflection and velocity (about the static equilibrium): slopes added to K and C,
+        to the input matrices and to the element force outputs."""
+        if self.is_linear:
+            return self
+        stiffness, damping = self.K.copy(), self.C.copy()
+        input_stiffness, input_damping = self.input_stiffness.copy(), self.input_damping.copy()
+        y_d, y_v = self.output_displacement.copy(), self.output_velocity.copy()
+        d_d, d_v = self.feedthrough_displacement.copy(), self.feedthrough_velocity.copy()
+        for force in self.nonlinear:
+            _, k_tangent, c_tangent = (
+                float(np.asarray(value)) for value in force.law.force(np.zeros(1), np.zeros(1))
+            )
+            g_q, g_u = force.deflection_row, force.input_row
+            stiffness += k_tangent * np.outer(g_q, g_q)
+            damping += c_tangent * np.outer(g_q, g_q)
+            input_stiffness -= k_tangent * np.outer(g_q, g_u)
+            input_damping -= c_tangent * np.outer(g_q, g_u)
+            row = self._output_lookup[f"{force.name}.force"]
+            y_d[row] += k_tangent * g_q
+            y_v[row] += c_tangent * g_q
+            d_d[row] += k_tangent * g_u
+            d_v[row] += c_tangent * g_u
+        return replace(
+            self,
+            K=stiffness,
+            C=damping,
+            input_stiffness=input_stiffness,
+            input_damping=input_damping,
+            output_displacement=y_d,
+            output_velocity=y_v,
+            feedthrough_displacement=d_d,
+            feedthrough_velocity=d_v,
+            nonlinear=(),
+        )
 
     @property
     def n_dofs(self) -> int:
