@@ -182,4 +182,7 @@ def assemble(spec: ModelSpec) -> LinearSystem:
         ),
         output_units=units,
         nonlinear=tuple(nonlinear),
+        input_directions=np.array([spec.inputs[name].direction for name in layout.inputs]).reshape(
+            n_inputs, 3
+        ),
     )

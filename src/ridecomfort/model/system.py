@@ -98,6 +98,8 @@ class LinearSystem:
         Generalised force of gravity on the DOFs [N, N m].
     input_positions
         Position of each input in the vehicle frame [m], shape (n_inputs, 3).
+    input_directions
+        Direction of each input's prescribed displacement, shape (n_inputs, 3).
     """
 
     name: str
@@ -120,6 +122,8 @@ class LinearSystem:
     output_units: dict[str, str] = field(default_factory=dict, repr=False)
     #: nonlinear force laws on element deflections; empty for a linear model
     nonlinear: tuple[NonlinearForce, ...] = ()
+    #: unit vector each input's prescribed displacement acts along, shape (n_inputs, 3)
+    input_directions: Array | None = None
 
     @property
     def is_linear(self) -> bool:
