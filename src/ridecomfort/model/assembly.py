@@ -182,6 +182,9 @@ def assemble(spec: ModelSpec) -> LinearSystem:
         ),
         output_units=units,
         nonlinear=tuple(nonlinear),
+        positions={
+            position.name: (position.kind, position.axes) for position in spec.positions.values()
+        },
         input_directions=np.array([spec.inputs[name].direction for name in layout.inputs]).reshape(
             n_inputs, 3
         ),

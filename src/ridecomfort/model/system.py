@@ -124,6 +124,9 @@ class LinearSystem:
     nonlinear: tuple[NonlinearForce, ...] = ()
     #: unit vector each input's prescribed displacement acts along, shape (n_inputs, 3)
     input_directions: Array | None = None
+    #: ISO 2631-1 measuring positions: name -> (position kind, axes); their outputs are
+    #: ``name.axis.acc`` etc.
+    positions: dict[str, tuple[str, tuple[str, ...]]] = field(default_factory=dict)
 
     @property
     def is_linear(self) -> bool:
