@@ -23,6 +23,10 @@ _LAZY_NAMES = {
     "frequency_response": "ridecomfort.solve.frequency",
     "FrequencyResponse": "ridecomfort.solve.frequency",
     "static_equilibrium": "ridecomfort.solve.static",
+    "random_response": "ridecomfort.solve.spectral",
+    "SpectralResponse": "ridecomfort.solve.spectral",
+    "simulate": "ridecomfort.solve.simulate",
+    "TimeResponse": "ridecomfort.solve.time_linear",
     "StaticResult": "ridecomfort.solve.static",
 }
 # sub-packages reachable as attributes (rc.excitation.ISO8608, rc.iso2631.weighting)

@@ -127,6 +127,13 @@ class LinearSystem:
     #: ISO 2631-1 measuring positions: name -> (position kind, axes); their outputs are
     #: ``name.axis.acc`` etc.
     positions: dict[str, tuple[str, tuple[str, ...]]] = field(default_factory=dict)
+    #: frequency-dependent elements (``model.frequency_dependent.FrequencyDependentTerm``):
+    #: in K at a reference stiffness; exact only in
+    #: ``model.frequency_dependent.frequency_response``; time solvers must call
+    #: ``model.frequency_dependent.require_time_domain(system)``
+    frequency_dependent: tuple = ()
+    #: output name -> measured transfer function applied to another output (frequency domain)
+    transfer_outputs: dict = field(default_factory=dict)
 
     @property
     def is_linear(self) -> bool:
@@ -144,7 +151,7 @@ class LinearSystem:
         d_d, d_v = self.feedthrough_displacement.copy(), self.feedthrough_velocity.copy()
         for force in self.nonlinear:
             _, k_tangent, c_tangent = (
-                float(np.asarray(value)) for value in force.law.force(np.zeros(1), np.zeros(1))
+                float(np.ravel(value)[0]) for value in force.law.force(np.zeros(1), np.zeros(1))
             )
             g_q, g_u = force.deflection_row, force.input_row
             stiffness += k_tangent * np.outer(g_q, g_q)

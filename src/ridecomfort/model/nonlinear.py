@@ -1,0 +1,339 @@
+"""Nonlinear element kinds (time domain): table dampers, friction, bump stops, lift-off tyres.
+
+Each kind is a linear spring-damper (its optional ``k`` and ``c``, assembled into K and C as
+usual) plus a nonlinear *force law* on the same deflection coordinate. Laws act on the
+deflection and its rate measured from the static equilibrium of the linear model, and their
+force adds to ``k delta + c delta'``. The spectral solvers refuse models with laws unless
+asked to linearise (tangent at zero), the nonlinear time solver evaluates them.
+
+Kinds (registered into :data:`ridecomfort.model.elements.ELEMENT_KINDS`):
+
+``table_damper``
+    Damper force from a force-velocity table (asymmetric bump/rebound, BEV seed §4.2.2):
+    ``velocity = [...]`` [m/s] (deflection rate, positive in extension), ``force = [...]``
+    [N], linear between points and extrapolated with the end slopes; ``force_scale``
+    scales the whole curve.
+``friction_damper``
+    Coulomb friction ``friction`` [N] (BEV seed: 40 N) in parallel with a viscous damper
+    ``c``, regularised as ``F = friction tanh(v / regularisation_velocity)`` so Newton's
+    method converges; ``regularisation_velocity`` defaults to 1 mm/s, below which the
+    friction force grows linearly (a very stiff viscous law, not stick).
+``bump_stop``
+    Contact beyond a ``clearance`` [m] (railway seed: 18 mm lateral): force
+    ``stop_stiffness * penetration`` [N/m] (+ ``stop_damping * rate`` while in contact),
+    on ``side = "both" | "compression" | "extension"``.
+``tyre``
+    A radial tyre spring-damper that cannot pull: when the total (static + dynamic)
+    force would be tensile, the contact force is zero (lift-off).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ridecomfort.errors import unknown
+from ridecomfort.model.elements import (
+    COMMON_KEYS,
+    ELEMENT_KINDS,
+    DeflectionCoordinate,
+    Element,
+    ModelContext,
+    _coordinates,
+    parse_end,
+)
+from ridecomfort.model.reader import Reader
+from ridecomfort.units import to_si
+
+Array = NDArray[np.float64]
+
+
+@dataclass(frozen=True, eq=False)
+class TableLaw:
+    """Force from a table of deflection rate [m/s] -> force [N]."""
+
+    velocity: Array
+    table_force: Array
+    scale: float = 1.0
+
+    def force_and_slopes(self, velocity: Array) -> tuple[Array, Array]:
+        v = np.asarray(velocity, dtype=float)
+        index = np.clip(np.searchsorted(self.velocity, v) - 1, 0, len(self.velocity) - 2)
+        v0, v1 = self.velocity[index], self.velocity[index + 1]
+        f0, f1 = self.table_force[index], self.table_force[index + 1]
+        slope = (f1 - f0) / (v1 - v0)
+        return self.scale * (f0 + slope * (v - v0)), self.scale * slope
+
+    def force(self, deflection, velocity, static_deflection=0.0):
+        force, slope = self.force_and_slopes(velocity)
+        return force, np.zeros_like(force), slope
+
+    def describe(self) -> str:
+        return f"force-velocity table ({len(self.velocity)} points, scale {self.scale:g})"
+
+
+@dataclass(frozen=True, eq=False)
+class FrictionLaw:
+    """Regularised Coulomb friction ``F = friction tanh(v / v_reg)``."""
+
+    friction: float
+    regularisation_velocity: float
+
+    def force(self, deflection, velocity, static_deflection=0.0):
+        ratio = np.asarray(velocity, dtype=float) / self.regularisation_velocity
+        tanh = np.tanh(ratio)
+        slope = self.friction * (1.0 - tanh**2) / self.regularisation_velocity
+        return self.friction * tanh, np.zeros_like(tanh), slope
+
+    def describe(self) -> str:
+        return (
+            f"Coulomb friction {self.friction:g} N, tanh-regularised below "
+            f"{self.regularisation_velocity:g} m/s"
+        )
+
+
+@dataclass(frozen=True, eq=False)
+class BumpStopLaw:
+    """Contact force beyond a clearance, on one or both sides."""
+
+    clearance: float
+    stiffness: float
+    damping: float
+    side: str
+
+    def force(self, deflection, velocity, static_deflection=0.0):
+        delta = np.asarray(deflection, dtype=float)
+        rate = np.asarray(velocity, dtype=float)
+        force = np.zeros_like(delta)
+        k_tangent = np.zeros_like(delta)
+        c_tangent = np.zeros_like(delta)
+        if self.side in ("both", "extension"):
+            contact = delta > self.clearance
+            force = np.where(
+                contact, self.stiffness * (delta - self.clearance) + self.damping * rate, force
+            )
+            k_tangent = np.where(contact, self.stiffness, k_tangent)
+            c_tangent = np.where(contact, self.damping, c_tangent)
+        if self.side in ("both", "compression"):
+            contact = delta < -self.clearance
+            force = np.where(
+                contact, self.stiffness * (delta + self.clearance) + self.damping * rate, force
+            )
+            k_tangent = np.where(contact, self.stiffness, k_tangent)
+            c_tangent = np.where(contact, self.damping, c_tangent)
+        return force, k_tangent, c_tangent
+
+    def describe(self) -> str:
+        return (
+            f"bump stop beyond {self.clearance * 1000:g} mm ({self.side}), {self.stiffness:g} N/m"
+        )
+
+
+@dataclass(frozen=True, eq=False)
+class LiftOffLaw:
+    """Cancels the linear tyre force when the total force would be tensile.
+
+    The element's linear force is ``k delta + c delta'`` about the static equilibrium,
+    where it carries ``k * static_deflection`` (negative: compression). When
+    ``k (static + delta) + c delta'`` turns positive the law adds its negative, so the
+    contact force is zero.
+    """
+
+    stiffness: float
+    damping: float
+
+    def force(self, deflection, velocity, static_deflection=0.0):
+        delta = np.asarray(deflection, dtype=float)
+        rate = np.asarray(velocity, dtype=float)
+        total = self.stiffness * (static_deflection + delta) + self.damping * rate
+        lifted = total > 0.0
+        force = np.where(
+            lifted,
+            -(self.stiffness * delta + self.damping * rate) - self.stiffness * static_deflection,
+            0.0,
+        )
+        k_tangent = np.where(lifted, -self.stiffness, 0.0)
+        c_tangent = np.where(lifted, -self.damping, 0.0)
+        return force, k_tangent, c_tangent
+
+    def describe(self) -> str:
+        return "tyre lift-off (no tensile contact force)"
+
+
+def _quantities(reader: Reader, table: dict, key: str, dimension: str, field_name: str) -> Array:
+    raw = table.get(key)
+    if not isinstance(raw, list) or len(raw) < 2:
+        raise reader.error(f"{field_name}.{key}", f"give a list of at least 2 values ({dimension})")
+    values = np.array(
+        [
+            to_si(item, dimension, source=reader.source, field=f"{field_name}.{key}[{i}]")
+            for i, item in enumerate(raw)
+        ]
+    )
+    table[key] = values.tolist()
+    return values
+
+
+def _single_coordinate(reader, name, table, path, context, kind, extra_keys):
+    field_name = f"elements.{name}"
+    reader.check_keys(
+        table, field_name, COMMON_KEYS + ("a", "b", "direction", "k", "c") + extra_keys
+    )
+    a = parse_end(reader, table, "a", element=name, path=path, context=context)
+    b = parse_end(reader, table, "b", element=name, path=path, context=context)
+
+    def read_stiffness(axis):
+        return reader.quantity(
+            table,
+            "k",
+            "stiffness",
+            field_name=field_name,
+            parameter=f"{name}.k",
+            path=path,
+            default=0.0,
+            minimum=0.0,
+        )
+
+    ((suffix, direction, k, c),) = _coordinates(
+        reader, table, element=name, path=path, axes=None, read_stiffness=read_stiffness
+    )
+    return field_name, a, b, direction, k, c
+
+
+def parse_table_damper(reader, name, table, path, context: ModelContext) -> Element:
+    field_name, a, b, direction, k, c = _single_coordinate(
+        reader, name, table, path, context, "table_damper", ("velocity", "force", "force_scale")
+    )
+    velocity = _quantities(reader, table, "velocity", "speed", field_name)
+    force = _quantities(reader, table, "force", "force", field_name)
+    if len(velocity) != len(force):
+        raise reader.error(
+            field_name, f"velocity has {len(velocity)} points but force has {len(force)}"
+        )
+    if np.any(np.diff(velocity) <= 0):
+        raise reader.error(f"{field_name}.velocity", "velocities must increase strictly")
+    scale = reader.quantity(
+        table,
+        "force_scale",
+        "dimensionless",
+        field_name=field_name,
+        parameter=f"{name}.force_scale",
+        path=path,
+        default=1.0,
+        minimum=0.0,
+    )
+    law = TableLaw(velocity, force, scale)
+    at_rest, _ = law.force_and_slopes(np.zeros(1))
+    if abs(at_rest[0]) > 1e-6 * max(1.0, np.abs(force).max() * scale):
+        raise reader.error(
+            f"{field_name}.force",
+            f"the table gives {at_rest[0]:g} N at zero velocity; a damper must give 0 there",
+        )
+    return Element(
+        name, "table_damper", (DeflectionCoordinate("", a, b, direction, k, c, law=law),)
+    )
+
+
+def parse_friction_damper(reader, name, table, path, context: ModelContext) -> Element:
+    field_name, a, b, direction, k, c = _single_coordinate(
+        reader,
+        name,
+        table,
+        path,
+        context,
+        "friction_damper",
+        ("friction", "regularisation_velocity"),
+    )
+    friction = reader.quantity(
+        table,
+        "friction",
+        "force",
+        field_name=field_name,
+        parameter=f"{name}.friction",
+        path=path,
+        minimum=0.0,
+    )
+    v_reg = reader.quantity(
+        table,
+        "regularisation_velocity",
+        "speed",
+        field_name=field_name,
+        parameter=f"{name}.regularisation_velocity",
+        path=path,
+        default=1e-3,
+        positive=True,
+    )
+    law = FrictionLaw(friction, v_reg)
+    return Element(
+        name, "friction_damper", (DeflectionCoordinate("", a, b, direction, k, c, law=law),)
+    )
+
+
+BUMP_STOP_SIDES = ("both", "compression", "extension")
+
+
+def parse_bump_stop(reader, name, table, path, context: ModelContext) -> Element:
+    field_name, a, b, direction, k, c = _single_coordinate(
+        reader,
+        name,
+        table,
+        path,
+        context,
+        "bump_stop",
+        ("clearance", "stop_stiffness", "stop_damping", "side"),
+    )
+    clearance = reader.quantity(
+        table,
+        "clearance",
+        "length",
+        field_name=field_name,
+        parameter=f"{name}.clearance",
+        path=path,
+        minimum=0.0,
+    )
+    stiffness = reader.quantity(
+        table,
+        "stop_stiffness",
+        "stiffness",
+        field_name=field_name,
+        parameter=f"{name}.stop_stiffness",
+        path=path,
+        positive=True,
+    )
+    damping = reader.quantity(
+        table,
+        "stop_damping",
+        "damping",
+        field_name=field_name,
+        parameter=f"{name}.stop_damping",
+        path=path,
+        default=0.0,
+        minimum=0.0,
+    )
+    side = table.get("side", "both")
+    if side not in BUMP_STOP_SIDES:
+        raise reader.error(f"{field_name}.side", unknown("side", str(side), BUMP_STOP_SIDES))
+    law = BumpStopLaw(clearance, stiffness, damping, side)
+    return Element(name, "bump_stop", (DeflectionCoordinate("", a, b, direction, k, c, law=law),))
+
+
+def parse_tyre(reader, name, table, path, context: ModelContext) -> Element:
+    field_name, a, b, direction, k, c = _single_coordinate(
+        reader, name, table, path, context, "tyre", ()
+    )
+    if k <= 0:
+        raise reader.error(f"{field_name}.k", "a tyre needs a positive radial stiffness k")
+    law = LiftOffLaw(k, c)
+    return Element(name, "tyre", (DeflectionCoordinate("", a, b, direction, k, c, law=law),))
+
+
+NONLINEAR_KINDS: Mapping = {
+    "table_damper": parse_table_damper,
+    "friction_damper": parse_friction_damper,
+    "bump_stop": parse_bump_stop,
+    "tyre": parse_tyre,
+}
+ELEMENT_KINDS.update(NONLINEAR_KINDS)

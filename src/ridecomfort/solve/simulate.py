@@ -1,0 +1,118 @@
+"""``simulate``: time histories of a model driven by a road, an event, a profile or a rig."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+
+from ridecomfort.errors import ModelError
+from ridecomfort.model.system import LinearSystem
+from ridecomfort.solve.spectral import excitation_inputs
+from ridecomfort.solve.time_linear import (
+    Hold,
+    TimeResponse,
+    check_sampling,
+    linear_time_response,
+)
+from ridecomfort.solve.time_nonlinear import Scheme, check_time_step, nonlinear_time_response
+
+
+def input_signals(system: LinearSystem, excitation: Any, speed, duration, fs, seed):
+    """Realise `excitation` at the model's inputs (or take ready ``InputSignals``)."""
+    if hasattr(excitation, "displacement") and hasattr(excitation, "names"):
+        signals = excitation  # already realised
+    elif hasattr(excitation, "realise"):
+        try:
+            signals = excitation.realise(excitation_inputs(system), speed, duration, fs, seed=seed)
+        except ModelError as error:
+            raise ModelError(
+                f"the excitation does not fit the model's inputs "
+                f"({', '.join(system.inputs)}): {error}",
+                source=system.name,
+            ) from None
+    else:
+        raise ModelError(
+            f"cannot simulate with {type(excitation).__name__}: give an excitation with "
+            "realise(...) (a road, events, a profile, a rig) or realised InputSignals"
+        )
+    missing = [name for name in system.inputs if name not in signals.names]
+    if missing:
+        raise ModelError(
+            f"the excitation gives inputs {list(signals.names)} but the model needs "
+            f"{list(system.inputs)} (missing: {', '.join(missing)})",
+            source=system.name,
+        )
+    order = [signals.names.index(name) for name in system.inputs]
+    return signals, signals.displacement[order], signals.velocity[order]
+
+
+def simulate(
+    system: LinearSystem,
+    excitation: Any,
+    speed: Any = None,
+    duration: float | None = None,
+    fs: float = 1000.0,
+    outputs: Sequence[str] | None = None,
+    seed: int | None = None,
+    hold: Hold = "linear",
+    scheme: Scheme = "hht",
+    method: str = "auto",
+) -> TimeResponse:
+    """Time response of a model to an excitation, from rest at the static equilibrium.
+
+    Parameters
+    ----------
+    system
+        The assembled model.
+    excitation
+        A road (``rc.excitation.ISO8608``), events, a profile, a rig sweep, anything with
+        ``realise(inputs, speed, duration, fs, seed=)``, or realised input signals.
+    speed
+        Vehicle speed [m/s] (or a speed profile); ignored by rigs.
+    duration
+        Record length [s].
+    fs
+        Sampling frequency [Hz].
+    outputs
+        Output names (default: all).
+    seed
+        Seed of a random excitation (required for those).
+    hold
+        Input between samples for the exact linear solver: ``"linear"`` (first-order hold,
+        as ``scipy.signal.lsim``) or ``"constant"``.
+    scheme
+        ``"hht"`` or ``"newmark"`` for the nonlinear solver.
+    method
+        ``"auto"`` (exact linear for a linear model, else nonlinear), ``"linear"`` or
+        ``"nonlinear"`` (integrate even a linear model with the nonlinear scheme).
+
+    Returns
+    -------
+    TimeResponse
+        ``resp.t`` and ``resp["seat.z.acc"]``.
+    """
+    signals, displacement, velocity = input_signals(system, excitation, speed, duration, fs, seed)
+    t = np.asarray(signals.t, dtype=float)
+    if t.size < 2:
+        raise ModelError("the excitation gave fewer than 2 samples: increase duration or fs")
+    sampling = 1.0 / float(t[1] - t[0])
+    if method not in ("auto", "linear", "nonlinear"):
+        raise ModelError(f"unknown method '{method}'; valid: auto, linear, nonlinear")
+    use_linear = method == "linear" or (method == "auto" and system.is_linear)
+    if use_linear and not system.is_linear:
+        raise ModelError(
+            "method='linear' on a model with nonlinear elements: use method='nonlinear' "
+            "(or linearise the model with system.linearised())"
+        )
+    names = tuple(system.outputs[i] for i in system.output_indices(outputs))
+    if use_linear:
+        check_sampling(system, sampling)
+        values = linear_time_response(system, t, displacement, velocity, names, hold)
+        solver = f"exact discretisation ({hold} hold), modal recursion"
+    else:
+        check_time_step(system, sampling)
+        values = nonlinear_time_response(system, t, displacement, velocity, names, scheme)
+        solver = f"{scheme} with Newton iterations"
+    return TimeResponse(t=t, outputs=names, values=values, inputs=signals, solver=solver)

@@ -1,0 +1,186 @@
+"""Linear time response by exact discretisation of the state-space model.
+
+With the state ``x = [q, q']`` and the input ``w = [u, u']`` (input displacements and
+velocities), the input is taken *piecewise linear* between samples (first-order hold,
+``hold="linear"``, as ``scipy.signal.lsim`` does) or constant over each step
+(``hold="constant"``). For either, the step is exact:
+
+.. math::
+
+    x_{k+1} = \\Phi x_k + \\Gamma_0 w_k + \\Gamma_1 w_{k+1}, \\qquad \\Phi = e^{A \\Delta t}
+
+with ``Gamma_0``, ``Gamma_1`` from one matrix exponential of the augmented matrix
+``[[A dt, B dt, 0], [0, 0, I], [0, 0, 0]]`` (Van Loan). The response is therefore exact for
+the sampled input, at any time step: a mode above the Nyquist frequency is still integrated
+exactly, but its samples alias, which is warned about.
+
+Speed: ``Phi`` is diagonalised once, ``Phi = V Lambda V^{-1}``; each modal coordinate then
+obeys ``z_{k+1} = lambda z_k + g_k``, a first-order recursion run by
+``scipy.signal.lfilter`` in compiled code, one call per mode, instead of a Python loop over
+samples. A defective or ill-conditioned ``Phi`` (rigid-body modes) falls back to the plain
+recursion, with BLAS threads capped to one (threadpoolctl), which is faster for small
+matrices on this kind of machine.
+"""
+
+from __future__ import annotations
+
+import warnings
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Literal
+
+import numpy as np
+import scipy.linalg
+import scipy.signal
+from numpy.typing import NDArray
+from threadpoolctl import threadpool_limits
+
+from ridecomfort.errors import ModelError, unknown
+from ridecomfort.model.system import LinearSystem
+
+Hold = Literal["linear", "constant"]
+
+
+class TimeStepWarning(UserWarning):
+    """The sampling rate is too low for a mode of the model."""
+
+
+@dataclass(frozen=True)
+class TimeResponse:
+    """Time histories of named output channels.
+
+    Attributes
+    ----------
+    t
+        Time [s], shape (n_t,).
+    outputs
+        Channel names.
+    values
+        Shape (n_outputs, n_t), in each channel's unit; motion is measured from the static
+        equilibrium (the model starts at rest there).
+    inputs
+        The input signals that drove it (an ``InputSignals``), if known.
+    """
+
+    t: NDArray[np.float64]
+    outputs: tuple[str, ...]
+    values: NDArray[np.float64]
+    inputs: object = None
+    solver: str = ""
+
+    def __getitem__(self, channel: str) -> NDArray[np.float64]:
+        if channel not in self.outputs:
+            raise KeyError(unknown("output", channel, self.outputs))
+        return self.values[self.outputs.index(channel)]
+
+    @property
+    def fs(self) -> float:
+        return 1.0 / float(self.t[1] - self.t[0])
+
+    def to_csv(self, path) -> None:
+        """Write t and every channel, one row per sample."""
+        header = ",".join(["t_s", *self.outputs])
+        np.savetxt(
+            path,
+            np.column_stack([self.t, self.values.T]),
+            delimiter=",",
+            header=header,
+            comments="",
+            fmt="%.10g",
+        )
+
+
+def discretise(
+    a_matrix: NDArray, b_matrix: NDArray, dt: float, hold: Hold = "linear"
+) -> tuple[NDArray, NDArray, NDArray]:
+    """``Phi, Gamma_0, Gamma_1`` of the exact step (module notes)."""
+    n, m = b_matrix.shape
+    if hold == "linear":
+        augmented = np.zeros((n + 2 * m, n + 2 * m))
+        augmented[:n, :n] = a_matrix * dt
+        augmented[:n, n : n + m] = b_matrix * dt
+        augmented[n : n + m, n + m :] = np.eye(m)
+        exponential = scipy.linalg.expm(augmented)
+        phi = exponential[:n, :n]
+        gamma_start = exponential[:n, n : n + m]  # response to a held input
+        gamma_ramp = exponential[:n, n + m :]  # response to a unit ramp over the step
+        return phi, gamma_start - gamma_ramp, gamma_ramp
+    if hold == "constant":
+        augmented = np.zeros((n + m, n + m))
+        augmented[:n, :n] = a_matrix * dt
+        augmented[:n, n:] = b_matrix * dt
+        exponential = scipy.linalg.expm(augmented)
+        return exponential[:n, :n], exponential[:n, n:], np.zeros((n, m))
+    raise ModelError(unknown("hold", str(hold), ("linear", "constant")))
+
+
+def _modal_outputs(phi, gamma_start, gamma_end, w, c_matrix) -> NDArray[np.float64] | None:
+    """``C x`` for ``x_{k+1} = Phi x_k + Gamma_0 w_k + Gamma_1 w_{k+1}``, ``x_0 = 0``, run as
+    modal first-order filters; ``None`` when ``Phi`` is not safely diagonalisable.
+
+    ``Phi`` is real, so its eigenvalues come in conjugate pairs whose modal coordinates are
+    conjugate: only one of each pair is filtered and counted twice (real part)."""
+    eigenvalues, vectors = scipy.linalg.eig(phi)
+    if not np.all(np.isfinite(eigenvalues)) or np.linalg.cond(vectors) > 1e8:
+        return None
+    real = np.abs(eigenvalues.imag) <= 1e-12 * np.maximum(np.abs(eigenvalues), 1e-300)
+    keep = np.flatnonzero(real | (eigenvalues.imag > 0))
+    weight = np.where(real[keep], 1.0, 2.0)
+    inverse = np.linalg.inv(vectors)[keep]
+    forcing = (inverse @ gamma_start) @ w[:, :-1] + (inverse @ gamma_end) @ w[:, 1:]
+    modal = np.zeros((keep.size, w.shape[1]), dtype=complex)
+    for row, index in enumerate(keep):
+        modal[row, 1:] = scipy.signal.lfilter([1.0], [1.0, -eigenvalues[index]], forcing[row])
+    projection = (c_matrix @ vectors[:, keep]) * weight
+    return projection.real @ modal.real - projection.imag @ modal.imag
+
+
+def _plain_recursion(phi, forcing, x0) -> NDArray[np.float64]:
+    states = np.empty((phi.shape[0], forcing.shape[1] + 1))
+    states[:, 0] = x0
+    for k in range(forcing.shape[1]):
+        states[:, k + 1] = phi @ states[:, k] + forcing[:, k]
+    return states
+
+
+def check_sampling(system: LinearSystem, fs: float) -> None:
+    """Warn when a mode lies above the Nyquist frequency (its samples alias)."""
+    poles = scipy.linalg.eigvals(system.state_space(outputs=[], inputs=[]).A)
+    oscillating = poles[poles.imag > 0]
+    if oscillating.size == 0:
+        return
+    highest = float(np.max(np.abs(oscillating))) / (2 * np.pi)
+    if highest > fs / 2:
+        warnings.warn(
+            f"fs = {fs:g} Hz puts the {highest:.4g} Hz mode above the Nyquist frequency: the "
+            f"integration stays exact but that mode's response aliases; use fs >= "
+            f"{2 * highest:.4g} Hz (10 x = {10 * highest:.4g} Hz to see its waveform)",
+            TimeStepWarning,
+            stacklevel=3,
+        )
+
+
+def linear_time_response(
+    system: LinearSystem,
+    t: NDArray[np.float64],
+    displacement: NDArray[np.float64],
+    velocity: NDArray[np.float64],
+    outputs: Sequence[str] | None = None,
+    hold: Hold = "linear",
+) -> NDArray[np.float64]:
+    """Outputs (n_outputs, n_t) for input displacements and velocities (n_inputs, n_t)
+    sampled uniformly at `t`, starting at rest."""
+    space = system.state_space(outputs=outputs)
+    dt = float(t[1] - t[0])
+    if not np.allclose(np.diff(t), dt, rtol=1e-9, atol=0):
+        raise ModelError("the time base must be uniform")
+    w = np.vstack([displacement, velocity])  # (2 m, n_t)
+    # small matrices: OpenBLAS threads cost more than they give on 2 cores
+    with threadpool_limits(1):
+        phi, gamma_start, gamma_end = discretise(space.A, space.B, dt, hold)
+        modal = _modal_outputs(phi, gamma_start, gamma_end, w, space.C)
+        if modal is not None:
+            return modal + space.D @ w
+        forcing = gamma_start @ w[:, :-1] + gamma_end @ w[:, 1:]
+        states = _plain_recursion(phi, forcing, np.zeros(space.A.shape[0]))
+        return space.C @ states + space.D @ w

@@ -1,0 +1,209 @@
+"""Nonlinear time integration: Newmark-beta and HHT-alpha with Newton iterations.
+
+Equations of motion about the static equilibrium, with the nonlinear element laws
+(:mod:`ridecomfort.model.nonlinear`) on their deflections ``delta_j = G_j q + G_u,j u``:
+
+.. math::
+
+    M \\ddot q + C \\dot q + K q + \\sum_j G_j^T F_j(\\delta_j, \\dot\\delta_j)
+        = B_d u + B_v \\dot u
+
+Schemes (``scheme=``):
+
+``"newmark"``
+    Newmark-beta, average acceleration (``beta = 1/4``, ``gamma = 1/2``): second order,
+    unconditionally stable, no numerical damping; the truck seed's solver.
+``"hht"``
+    Hilber-Hughes-Taylor alpha (default ``alpha = -0.05``), ``beta = (1 - alpha)^2 / 4``,
+    ``gamma = 1/2 - alpha``: second order, damps spurious high-frequency response (useful
+    with stiff bump stops and regularised friction).
+
+Each step solves the implicit equation for ``q_{n+1}`` by Newton's method with the exact
+tangent (element laws return their slopes) and stops when the displacement correction is
+below ``tolerance`` times the displacement scale and the residual force below ``tolerance``
+times the force scale; a step that does not converge in ``max_iterations`` stops the run
+with an error naming the time.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from typing import Literal
+
+import numpy as np
+from numpy.typing import NDArray
+from threadpoolctl import threadpool_limits
+
+from ridecomfort.errors import ModelError, unknown
+from ridecomfort.model.system import LinearSystem
+
+Scheme = Literal["newmark", "hht"]
+SCHEMES = ("newmark", "hht")
+
+
+def _static_deflections(system: LinearSystem) -> NDArray[np.float64]:
+    if not system.nonlinear:
+        return np.zeros(0)
+    from ridecomfort.solve.static import static_equilibrium
+
+    static = static_equilibrium(system)
+    rows = np.array([force.deflection_row for force in system.nonlinear])
+    return rows @ static.displacement
+
+
+def nonlinear_time_response(
+    system: LinearSystem,
+    t: NDArray[np.float64],
+    displacement: NDArray[np.float64],
+    velocity: NDArray[np.float64],
+    outputs: Sequence[str] | None = None,
+    scheme: Scheme = "hht",
+    alpha: float = -0.05,
+    tolerance: float = 1e-10,
+    max_iterations: int = 30,
+) -> NDArray[np.float64]:
+    """Outputs (n_outputs, n_t) of a model with nonlinear elements, from rest.
+
+    Parameters
+    ----------
+    system
+        The assembled model (linear or not; a linear one is integrated the same way).
+    t
+        Uniform time base [s].
+    displacement, velocity
+        Input displacements [m] and velocities [m/s], shape (n_inputs, n_t).
+    outputs
+        Output names (all by default). Element ``.force`` outputs include the laws.
+    scheme, alpha
+        See the module notes; `alpha` in [-1/3, 0] is used by ``"hht"`` only.
+    tolerance, max_iterations
+        Newton convergence test (relative) and iteration limit per step.
+    """
+    if scheme not in SCHEMES:
+        raise ModelError(unknown("integration scheme", str(scheme), SCHEMES), field="scheme")
+    if scheme == "newmark":
+        alpha = 0.0
+    if not -1.0 / 3.0 <= alpha <= 0.0:
+        raise ModelError(f"HHT alpha must lie in [-1/3, 0], got {alpha}", field="alpha")
+    beta, gamma = (1.0 - alpha) ** 2 / 4.0, 0.5 - alpha
+    dt = float(t[1] - t[0])
+    n_steps, n = t.size, system.n_dofs
+    mass, damping, stiffness = system.M, system.C, system.K
+    external = system.input_stiffness @ displacement + system.input_damping @ velocity
+
+    rows = np.array([force.deflection_row for force in system.nonlinear]).reshape(-1, n)
+    input_rows = np.array([force.input_row for force in system.nonlinear]).reshape(
+        len(system.nonlinear), len(system.inputs)
+    )
+    laws = [force.law for force in system.nonlinear]
+    static = _static_deflections(system)
+    law_input_deflection = input_rows @ displacement  # (n_laws, n_t)
+    law_input_rate = input_rows @ velocity
+
+    def law_forces(q, v, step):
+        """Generalised law forces, and their tangent stiffness and damping matrices."""
+        if not laws:
+            zero = np.zeros((n, n))
+            return np.zeros(n), zero, zero, np.zeros(0)
+        delta = rows @ q + law_input_deflection[:, step]
+        rate = rows @ v + law_input_rate[:, step]
+        forces = np.empty(len(laws))
+        k_tangent = np.empty(len(laws))
+        c_tangent = np.empty(len(laws))
+        for j, law in enumerate(laws):
+            value, k_j, c_j = law.force(delta[j : j + 1], rate[j : j + 1], static[j])
+            forces[j], k_tangent[j], c_tangent[j] = value[0], k_j[0], c_j[0]
+        return (
+            rows.T @ forces,
+            rows.T @ (k_tangent[:, None] * rows),
+            rows.T @ (c_tangent[:, None] * rows),
+            forces,
+        )
+
+    q = np.zeros((n, n_steps))
+    v = np.zeros((n, n_steps))
+    a = np.zeros((n, n_steps))
+    law_history = np.zeros((len(laws), n_steps))
+    force_scale = max(np.abs(external).max(), 1.0)
+    q_scale = max(
+        np.abs(
+            np.linalg.lstsq(stiffness + np.eye(n) * 1e-12, external[:, -1:] + 1.0, rcond=None)[0]
+        ).max(),
+        1e-12,
+    )
+    with threadpool_limits(1):
+        internal_0, _, _, law_history[:, 0] = law_forces(q[:, 0], v[:, 0], 0)
+        a[:, 0] = np.linalg.solve(mass, external[:, 0] - internal_0)
+        previous_balance = damping @ v[:, 0] + stiffness @ q[:, 0] + internal_0 - external[:, 0]
+        for k in range(n_steps - 1):
+            q_n, v_n, a_n = q[:, k], v[:, k], a[:, k]
+            predictor_q = q_n + dt * v_n + dt * dt * (0.5 - beta) * a_n
+            predictor_v = v_n + dt * (1.0 - gamma) * a_n
+            q_next = q_n + dt * v_n  # initial guess
+            converged = False
+            for _ in range(max_iterations):
+                a_next = (q_next - predictor_q) / (beta * dt * dt)
+                v_next = predictor_v + gamma * dt * a_next
+                internal, k_tangent, c_tangent, forces = law_forces(q_next, v_next, k + 1)
+                balance = damping @ v_next + stiffness @ q_next + internal - external[:, k + 1]
+                residual = mass @ a_next + (1.0 + alpha) * balance - alpha * previous_balance
+                jacobian = mass / (beta * dt * dt) + (1.0 + alpha) * (
+                    gamma / (beta * dt) * (damping + c_tangent) + stiffness + k_tangent
+                )
+                correction = np.linalg.solve(jacobian, -residual)
+                q_next = q_next + correction
+                if (
+                    np.abs(correction).max() <= tolerance * q_scale
+                    and np.abs(residual).max() <= 1e3 * tolerance * force_scale
+                ):
+                    converged = True
+                    break
+            if not converged:
+                raise ModelError(
+                    f"Newton iterations did not converge at t = {t[k + 1]:.6g} s "
+                    f"({max_iterations} iterations, {scheme}); use a smaller time step "
+                    "(higher fs) or, for friction, a larger regularisation_velocity"
+                )
+            a_next = (q_next - predictor_q) / (beta * dt * dt)
+            v_next = predictor_v + gamma * dt * a_next
+            internal, _, _, forces = law_forces(q_next, v_next, k + 1)
+            q[:, k + 1], v[:, k + 1], a[:, k + 1] = q_next, v_next, a_next
+            law_history[:, k + 1] = forces
+            previous_balance = damping @ v_next + stiffness @ q_next + internal - external[:, k + 1]
+    indices = system.output_indices(outputs)
+    values = (
+        system.output_displacement[indices] @ q
+        + system.output_velocity[indices] @ v
+        + system.output_acceleration[indices] @ a
+        + system.feedthrough_displacement[indices] @ displacement
+        + system.feedthrough_velocity[indices] @ velocity
+    )
+    if laws:
+        # element forces include their laws
+        lookup = {name: i for i, name in enumerate(system.outputs[i] for i in indices)}
+        for j, force in enumerate(system.nonlinear):
+            row = lookup.get(f"{force.name}.force")
+            if row is not None:
+                values[row] += law_history[j]
+    if not np.all(np.isfinite(values)):
+        raise ModelError("the nonlinear integration diverged (non-finite response)")
+    return values
+
+
+def check_time_step(system: LinearSystem, fs: float) -> None:
+    """Refuse a step too coarse for the implicit schemes to follow the highest mode:
+    they stay stable, but with fewer than 10 steps per period its response is wrong."""
+    import scipy.linalg
+
+    poles = scipy.linalg.eigvals(system.state_space(outputs=[], inputs=[]).A)
+    oscillating = poles[poles.imag > 0]
+    if oscillating.size == 0:
+        return
+    highest = float(np.max(np.abs(oscillating))) / (2 * math.pi)
+    if fs < 10.0 * highest:
+        raise ModelError(
+            f"fs = {fs:g} Hz gives fewer than 10 steps per period of the {highest:.4g} Hz mode; "
+            f"the implicit integration needs fs >= {10 * highest:.4g} Hz",
+            field="fs",
+        )

@@ -1,0 +1,264 @@
+"""Nonlinear time integration: against the exact linear solver, against solve_ivp on a
+friction and a bump-stop case, energy balance, lift-off."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import scipy.integrate
+
+import ridecomfort as rc
+from ridecomfort.excitation import InputSignals
+from ridecomfort.model import Model
+
+MASS, STIFFNESS, DAMPING = 50.0, 2.0e4, 150.0
+
+
+def sdof(extra: dict | None = None, damping: float = DAMPING) -> Model:
+    elements = {
+        "spring": {
+            "kind": "spring_damper",
+            "a": {"body": "mass"},
+            "b": {"input": "road"},
+            "direction": "z",
+            "k": STIFFNESS,
+            "c": damping,
+        },
+    }
+    elements.update(extra or {})
+    return Model(
+        {
+            "bodies": {"mass": {"mass": MASS, "dofs": ["z"]}},
+            "inputs": {"road": {"position": [0.0, 0.0, 0.0]}},
+            "elements": elements,
+        }
+    )
+
+
+def bump_signals(duration=2.0, fs=2000.0, height=0.05, start=0.2, length=0.3):
+    """A (1 - cos) bump in time, with its exact velocity."""
+    t = np.arange(0.0, duration, 1.0 / fs)
+    phase = np.clip((t - start) / length, 0.0, 1.0)
+    displacement = 0.5 * height * (1 - np.cos(2 * np.pi * phase))
+    inside = (t > start) & (t < start + length)
+    velocity = np.where(inside, 0.5 * height * 2 * np.pi / length * np.sin(2 * np.pi * phase), 0.0)
+    return InputSignals(
+        t=t,
+        names=("road",),
+        displacement=displacement[None],
+        velocity=velocity[None],
+        distance=np.zeros_like(t),
+        speed=np.zeros_like(t),
+    )
+
+
+def reference_ivp(system, signals, law_force):
+    """solve_ivp (Radau, tight tolerances) of M q'' + C q' + K q + F_law = B_d u + B_v u'."""
+    t = signals.t
+    mass, damping, stiffness = system.M, system.C, system.K
+
+    def inputs(time):
+        u = np.interp(time, t, signals.displacement[0])
+        du = np.interp(time, t, signals.velocity[0])
+        return u, du
+
+    def rhs(time, state):
+        q, v = state[:1], state[1:]
+        u, du = inputs(time)
+        force = system.input_stiffness[:, 0] * u + system.input_damping[:, 0] * du
+        force = force - damping @ v - stiffness @ q - law_force(q[0], v[0], u, du)
+        return np.concatenate([v, np.linalg.solve(mass, force)])
+
+    solution = scipy.integrate.solve_ivp(
+        rhs,
+        (t[0], t[-1]),
+        np.zeros(2),
+        method="Radau",
+        t_eval=t,
+        rtol=1e-10,
+        atol=1e-12,
+        max_step=1e-3,
+    )
+    return solution.y[0]
+
+
+def test_with_linear_elements_the_nonlinear_solver_reproduces_the_linear_one():
+    system = rc.load_model("quarter_truck_4dof").assemble()
+    road = rc.excitation.ISO8608("C")
+    exact = rc.simulate(
+        system,
+        road,
+        speed=12.5,
+        duration=5.0,
+        fs=2000.0,
+        seed=2,
+        outputs=["seat.z.acc", "tyre.force"],
+    )
+    for scheme in ("newmark", "hht"):
+        integrated = rc.simulate(
+            system,
+            exact.inputs,
+            outputs=["seat.z.acc", "tyre.force"],
+            method="nonlinear",
+            scheme=scheme,
+        )
+        for channel in ("seat.z.acc", "tyre.force"):
+            scale = np.abs(exact[channel]).max()
+            # second-order schemes at 2 kHz against the exact solution of the same input
+            assert np.abs(integrated[channel] - exact[channel]).max() < 2e-3 * scale
+
+
+def test_friction_damper_against_solve_ivp():
+    friction, regularisation = 40.0, 1e-3  # BEV seed: 40 N seat friction
+    system = sdof(
+        {
+            "friction": {
+                "kind": "friction_damper",
+                "a": {"body": "mass"},
+                "b": {"input": "road"},
+                "direction": "z",
+                "friction": friction,
+                "regularisation_velocity": regularisation,
+            },
+        }
+    ).assemble()
+    signals = bump_signals(fs=5000.0)
+    ours = rc.simulate(system, signals, outputs=["mass.z.disp"], scheme="newmark")["mass.z.disp"]
+
+    def law(q, v, u, du):
+        return friction * np.tanh((v - du) / regularisation)
+
+    expected = reference_ivp(system, signals, law)
+    assert np.abs(ours - expected).max() < 1e-3 * np.abs(expected).max()
+
+
+def test_bump_stop_against_solve_ivp():
+    clearance, stop = 0.01, 5e5
+    system = sdof(
+        {
+            "stop": {
+                "kind": "bump_stop",
+                "a": {"body": "mass"},
+                "b": {"input": "road"},
+                "direction": "z",
+                "clearance": clearance,
+                "stop_stiffness": stop,
+            },
+        },
+        damping=50.0,
+    ).assemble()
+    signals = bump_signals(height=0.08, length=0.12, fs=5000.0)
+    ours = rc.simulate(system, signals, outputs=["mass.z.disp", "stop.force"], scheme="newmark")
+    relative = ours["mass.z.disp"] - signals.displacement[0]
+    assert relative.min() < -clearance  # the stop is reached
+
+    def law(q, v, u, du):
+        delta = q - u
+        if delta > clearance:
+            return stop * (delta - clearance)
+        if delta < -clearance:
+            return stop * (delta + clearance)
+        return 0.0
+
+    expected = reference_ivp(system, signals, law)
+    assert np.abs(ours["mass.z.disp"] - expected).max() < 2e-3 * np.abs(expected).max()
+    # stop force only in contact
+    free = np.abs(relative) < clearance * 0.999
+    assert np.all(ours["stop.force"][free] == 0.0)
+
+
+def test_energy_is_conserved_by_newmark_without_damping():
+    """After the bump the undamped SDOF vibrates freely: 1/2 m v^2 + 1/2 k x^2 constant."""
+    system = sdof(damping=0.0).assemble()
+    signals = bump_signals(duration=3.0, fs=1000.0)
+    response = rc.simulate(
+        system, signals, outputs=["mass.z.disp", "mass.z.vel"], method="nonlinear", scheme="newmark"
+    )
+    after = signals.t > 0.6
+    energy = (
+        0.5 * MASS * response["mass.z.vel"][after] ** 2
+        + 0.5 * STIFFNESS * response["mass.z.disp"][after] ** 2
+    )
+    assert energy.std() / energy.mean() < 1e-10
+
+
+def test_symmetric_linear_table_damper_equals_a_viscous_damper():
+    table = {
+        "damper": {
+            "kind": "table_damper",
+            "a": {"body": "mass"},
+            "b": {"input": "road"},
+            "direction": "z",
+            "velocity": [-1.0, 0.0, 1.0],
+            "force": [-150.0, 0.0, 150.0],
+        },
+    }
+    with_table = sdof(table, damping=0.0).assemble()
+    viscous = sdof().assemble()
+    signals = bump_signals()
+    a = rc.simulate(with_table, signals, outputs=["mass.z.acc"])["mass.z.acc"]
+    b = rc.simulate(viscous, signals, outputs=["mass.z.acc"], method="nonlinear")["mass.z.acc"]
+    np.testing.assert_allclose(a, b, atol=1e-9 * np.abs(b).max())
+
+
+def test_asymmetric_table_damper_damps_rebound_more():
+    soft_bump = {
+        "damper": {
+            "kind": "table_damper",
+            "a": {"body": "mass"},
+            "b": {"input": "road"},
+            "direction": "z",
+            "velocity": ["-1 m/s", 0.0, 1.0],
+            "force": [-50.0, 0.0, 300.0],
+        },
+    }
+    system = sdof(soft_bump, damping=0.0).assemble()
+    response = rc.simulate(system, bump_signals(), outputs=["damper.force", "damper.deflection"])
+    force = response["damper.force"]
+    assert force.max() > 3 * -force.min()  # extension (rebound) side is 6 x stiffer
+
+
+def test_tyre_lifts_off_instead_of_pulling():
+    document = {
+        "bodies": {"wheel": {"mass": 40.0, "dofs": ["z"]}},
+        "inputs": {"road": {"position": [0.0, 0.0, 0.0]}},
+        "elements": {
+            "tyre": {
+                "kind": "tyre",
+                "a": {"body": "wheel"},
+                "b": {"input": "road"},
+                "direction": "z",
+                "k": 2e5,
+                "c": 100.0,
+            },
+        },
+    }
+    system = Model(document).assemble()
+    static = rc.static_equilibrium(system).force("tyre")
+    response = rc.simulate(
+        system, bump_signals(height=0.06, length=0.08, fs=5000.0), outputs=["tyre.force"]
+    )
+    total = static + response["tyre.force"]
+    assert total.max() <= 1e-6 * abs(static)  # never tensile
+    assert np.any(np.isclose(total, 0.0, atol=1e-6 * abs(static)))  # it did lift off
+
+
+def test_too_coarse_a_step_is_refused():
+    document = {
+        "bodies": {"mass": {"mass": 1.0, "dofs": ["z"]}},
+        "inputs": {"road": {"position": [0.0, 0.0, 0.0]}},
+        "elements": {
+            "stop": {
+                "kind": "bump_stop",
+                "a": {"body": "mass"},
+                "b": {"input": "road"},
+                "direction": "z",
+                "k": 1e6,
+                "clearance": 0.0,
+                "stop_stiffness": 1.0,
+            },
+        },
+    }
+    system = Model(document).assemble()
+    with pytest.raises(rc.ModelError, match="fewer than 10 steps per period"):
+        rc.simulate(system, bump_signals(fs=200.0))
