@@ -33,8 +33,7 @@ def register(subparsers) -> None:
     )
     parser.add_argument(
         "--duration-per-day",
-        default="8h",
-        help="daily exposure duration for A(8) and the health zones (default: 8h)",
+        help="daily exposure duration for A(8) and the health zones, e.g. 4h (default: 8h)",
     )
     parser.add_argument("--fs", help="sampling rate when the file has no time column, e.g. 1kHz")
     parser.add_argument(
@@ -49,7 +48,11 @@ def run(args) -> int:
     from ridecomfort.evaluate.measured import read_accelerometer
     from ridecomfort.units import to_si
 
-    daily = to_si(args.duration_per_day, "time", field="--duration-per-day")
+    daily = (
+        to_si(args.duration_per_day, "time", field="--duration-per-day")
+        if args.duration_per_day is not None
+        else iso2631.REFERENCE_DURATION
+    )
     fs = to_si(args.fs, "frequency", field="--fs") if args.fs is not None else None
     axes = [axis.strip() for axis in args.axes.split(",")] if args.axes else None
     recording = read_accelerometer(args.file, fs=fs, units=args.units, axes=axes)

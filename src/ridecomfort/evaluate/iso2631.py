@@ -29,7 +29,9 @@ Eq. 9. :func:`rate` is the orchestrator for time signals at one position.
 from __future__ import annotations
 
 import math
+import os
 from collections.abc import Mapping
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import asdict, dataclass, field
 from typing import Literal
 
@@ -499,11 +501,25 @@ def basic_method_check(aw: ArrayLike, fs: float) -> BasicMethodCheck:
     if array.ndim != 1:
         raise ModelError("basic_method_check takes one signal (a 1-D array)", field="aw")
     fs = _validate.sampling_rate(fs)
-    value = float(rms(array))
-    duration = array.size / fs
-    crest = float(crest_factor(array))
-    mtvv_ratio = float(mtvv(array, fs)) / value
-    vdv_ratio = float(vdv(array, fs)) / (value * duration**0.25)
+    _validate.long_enough(array.size, fs, INTEGRATION_TIME, "integration time", "aw")
+    metrics = _signal_metrics(array[np.newaxis], fs, INTEGRATION_TIME)
+    value = float(metrics["rms"][0])
+    if value == 0.0:
+        raise ModelError("the basic method check of an all-zero signal is undefined", field="aw")
+    return _check(
+        value,
+        float(metrics["peak"][0]),
+        float(metrics["mtvv"][0]),
+        float(metrics["vdv"][0]),
+        array.size / fs,
+    )
+
+
+def _check(value: float, peak: float, mtvv_value: float, vdv_value: float, duration: float):
+    """The 6.2.2 / 6.3.3 criteria from an axis' r.m.s., peak, MTVV and VDV."""
+    crest = peak / value
+    mtvv_ratio = mtvv_value / value
+    vdv_ratio = vdv_value / (value * duration**0.25)
     reasons = []
     if crest > CREST_FACTOR_LIMIT:
         reasons.append(f"crest factor {crest:.3g} > {CREST_FACTOR_LIMIT:g}")
@@ -512,6 +528,44 @@ def basic_method_check(aw: ArrayLike, fs: float) -> BasicMethodCheck:
     if vdv_ratio > VDV_RATIO_LIMIT:
         reasons.append(f"VDV/(a_w T^1/4) {vdv_ratio:.3g} > {VDV_RATIO_LIMIT:g}")
     return BasicMethodCheck(crest, mtvv_ratio, vdv_ratio, not reasons, tuple(reasons))
+
+
+def _signal_metrics(aw: NDArray[np.float64], fs: float, tau: float) -> dict[str, NDArray]:
+    """r.m.s., peak, VDV and linear MTVV of validated rows ``(n_rows, n)``."""
+    rows = [_axis_metrics(row, np.empty_like(row), fs, tau) for row in aw]
+    return {key: np.array([r[key] for r in rows]) for key in rows[0]}
+
+
+#: Samples per chunk when searching the largest running mean square.
+_CHUNK = 1 << 18
+
+
+def _axis_metrics(
+    aw: NDArray[np.float64], scratch: NDArray[np.float64], fs: float, tau: float
+) -> dict[str, float]:
+    """r.m.s., peak, VDV and linear MTVV of one validated weighted signal, in few passes.
+
+    Kernel of :func:`rate` and :func:`basic_method_check`, with the definitions of
+    :func:`rms`, :func:`vdv` and :func:`mtvv` (linear, zero history); `scratch` (same size,
+    overwritten) holds the squares and their running sum so no large array is allocated.
+    """
+    window = int(round(tau * fs))
+    square = np.multiply(aw, aw, out=scratch)
+    mean_square = float(square.mean())
+    fourth = float(np.dot(square, square))
+    peak = max(float(aw.max()), -float(aw.min()))
+    cumulative = np.cumsum(square, out=square)
+    largest = float(cumulative[window - 1])  # the ramp-up windows only grow up to here
+    for start in range(window, cumulative.size, _CHUNK):
+        stop = min(start + _CHUNK, cumulative.size)
+        difference = cumulative[start:stop] - cumulative[start - window : stop - window]
+        largest = max(largest, float(difference.max()))
+    return {
+        "rms": math.sqrt(mean_square),
+        "peak": peak,
+        "vdv": (fourth / fs) ** 0.25,
+        "mtvv": math.sqrt(max(largest, 0.0) / (tau * fs)),
+    }
 
 
 # --- combination ---------------------------------------------------------------------------
@@ -1047,17 +1101,35 @@ def rate(
     lengths = {a.size for a in arrays.values()}
     if len(lengths) != 1:
         raise ModelError(f"the axes have different lengths: {sorted(lengths)}", field="axes")
+    n = lengths.pop()
+    _validate.long_enough(n, fs, INTEGRATION_TIME, "MTVV integration time", "axes")
+    names = list(arrays)
+    entries = [axis_entry(kind, axis) for axis in names]
+
+    def one_axis(index: int) -> dict[str, float]:
+        a = arrays[names[index]]
+        centred = a - a.mean() if remove_mean else a.copy()
+        aw = design_filter(entries[index].weighting, fs).apply(centred)
+        return _axis_metrics(aw, centred, fs, INTEGRATION_TIME)
+
+    if len(names) > 1 and n >= 200_000:  # axes in parallel: filters and reductions free the GIL
+        with ThreadPoolExecutor(max_workers=min(len(names), os.cpu_count() or 1)) as pool:
+            results = list(pool.map(one_axis, range(len(names))))
+    else:
+        results = [one_axis(i) for i in range(len(names))]
+    metrics = {key: np.array([r[key] for r in results]) for key in results[0]}
     axes = []
-    for axis, a in arrays.items():
-        entry = axis_entry(kind, axis)
-        _validate.long_enough(a.size, fs, INTEGRATION_TIME, "MTVV integration time", f"axes.{axis}")
-        if remove_mean:
-            a = a - a.mean()
-        aw = weight(a, fs, entry.weighting)
-        value = float(rms(aw))
+    for i, (axis, entry) in enumerate(zip(names, entries, strict=True)):
+        value = float(metrics["rms"][i])
         if value == 0.0:
             raise ModelError("the weighted signal is identically zero", field=f"axes.{axis}")
-        check = basic_method_check(aw, fs)
+        check = _check(
+            value,
+            float(metrics["peak"][i]),
+            float(metrics["mtvv"][i]),
+            float(metrics["vdv"][i]),
+            n / fs,
+        )
         axes.append(
             AxisRating(
                 axis,
@@ -1065,13 +1137,13 @@ def rate(
                 entry.k_comfort,
                 entry.k_health,
                 value,
-                check.mtvv_ratio * value,
-                float(vdv(aw, fs)),
+                float(metrics["mtvv"][i]),
+                float(metrics["vdv"][i]),
                 check.crest_factor,
                 check,
             )
         )
-    duration = lengths.pop() / fs
+    duration = n / fs
     total = float(vibration_total_value([r.rms for r in axes], [r.k_comfort for r in axes]))
     rating = dict(
         position=kind,

@@ -50,6 +50,7 @@ signal is taken back at the input rate. What this meets, tested in
 from __future__ import annotations
 
 import math
+import os
 from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
@@ -508,18 +509,22 @@ def design_filter(name: str, fs: float) -> WeightingFilter:
 
 
 def _map_rows(function: Callable[[NDArray], NDArray], a: NDArray[np.float64]) -> NDArray:
-    """Apply `function` to each row of `a` (time last), one thread per core for long rows."""
-    rows = a.reshape(-1, a.shape[-1])
-    if rows.shape[0] == 1 or rows.shape[1] < _THREADED_MINIMUM_SAMPLES:
-        return function(a)
-    import os
+    """Apply `function` to each row of `a` (time last), one thread per core for long rows.
 
+    sosfilt releases the GIL, so the axes of a tri-axial record are weighted in parallel.
+    """
+    rows = a.reshape(-1, a.shape[-1])
     workers = min(rows.shape[0], os.cpu_count() or 1)
-    if workers == 1:
+    if workers == 1 or rows.shape[1] < _THREADED_MINIMUM_SAMPLES:
         return function(a)
+    out = np.empty_like(rows)
+
+    def one_row(index: int) -> None:
+        out[index] = function(rows[index])
+
     with ThreadPoolExecutor(max_workers=workers) as pool:
-        parts = list(pool.map(function, rows))
-    return np.stack(parts).reshape(a.shape[:-1] + (parts[0].shape[-1],))
+        list(pool.map(one_row, range(rows.shape[0])))
+    return out.reshape(a.shape)
 
 
 def weight(a: ArrayLike, fs: float, name: str) -> NDArray[np.float64]:

@@ -76,8 +76,14 @@ def _normalise(name: str) -> str:
     return re.sub(r"[\s\[\]\(\)]", "", name.strip().strip('"').strip("'").lower())
 
 
+#: Spellings of the SI unit itself: no conversion, and no need to start pint.
+_SI_ACCELERATION = frozenset({"m/s^2", "m/s**2", "m/s2", "m s^-2", "m*s^-2"})
+
+
 def _unit_factor(units: str, source: str) -> float:
     text = units.strip()
+    if text in _SI_ACCELERATION:
+        return 1.0
     if text.lower() in {"g", "g0", "g_n", "gn"}:
         text = "standard_gravity"  # pint's "g" is the gram
     text = text.replace("^", "**")
@@ -251,8 +257,9 @@ def read_accelerometer(
     column_names = [names[i] for i in columns] if names else None
     selected = _select_axes(column_names, columns, axes, source)
     factor = _unit_factor(units, source)
+    # columns stay views of the table when no conversion is needed (no copy of a long record)
     channels = {
-        axis: np.ascontiguousarray(data[:, index]) * (1.0 if axis in _ROTATIONS else factor)
+        axis: data[:, index] if axis in _ROTATIONS or factor == 1.0 else data[:, index] * factor
         for axis, index in selected.items()
     }
     return Recording(fs, channels, start, source)
