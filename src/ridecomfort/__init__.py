@@ -27,6 +27,8 @@ _LAZY_NAMES = {
     "SpectralResponse": "ridecomfort.solve.spectral",
     "simulate": "ridecomfort.solve.simulate",
     "TimeResponse": "ridecomfort.solve.time_linear",
+    "ride_comfort": "ridecomfort.rating",
+    "ComfortResult": "ridecomfort.rating",
     "StaticResult": "ridecomfort.solve.static",
 }
 # sub-packages reachable as attributes (rc.excitation.ISO8608, rc.iso2631.weighting)

@@ -51,3 +51,41 @@ def bode_plot(frf, path: str | Path, title: str | None = None) -> Path:
     figure.savefig(path, dpi=120)
     plt.close(figure)
     return path
+
+
+def time_history_plot(response, path: str | Path, title: str | None = None) -> Path:
+    """Plot every channel of a TimeResponse, one panel per physical quantity."""
+    plt = _pyplot()
+    groups: dict[str, list[int]] = {}
+    for index, name in enumerate(response.outputs):
+        groups.setdefault(name.rsplit(".", 1)[-1], []).append(index)
+    labels = {
+        "acc": "acceleration",
+        "vel": "velocity",
+        "disp": "displacement",
+        "deflection": "deflection",
+        "force": "force",
+    }
+    figure, axes_list = plt.subplots(
+        len(groups),
+        1,
+        sharex=True,
+        figsize=(9, 2.4 * len(groups) + 0.6),
+        constrained_layout=True,
+        squeeze=False,
+    )
+    for axes, (quantity, indices) in zip(axes_list[:, 0], groups.items(), strict=True):
+        for index in indices:
+            axes.plot(
+                response.t, response.values[index], linewidth=0.8, label=response.outputs[index]
+            )
+        axes.set_ylabel(labels.get(quantity, quantity))
+        axes.grid(True, alpha=0.3)
+        axes.legend(fontsize="x-small", ncol=2)
+    axes_list[-1, 0].set_xlabel("time [s]")
+    if title:
+        axes_list[0, 0].set_title(title)
+    path = Path(path)
+    figure.savefig(path, dpi=110)
+    plt.close(figure)
+    return path
