@@ -1,0 +1,322 @@
+"""ISO 8608 roads: class table, PSD values, r.m.s. table, realisations, seed forms."""
+
+from __future__ import annotations
+
+import csv
+import math
+from importlib import resources
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from scipy.signal import welch
+
+import ridecomfort as rc
+from ridecomfort import ModelError
+from ridecomfort.excitation import ISO8608, ISO8608_CLASSES, shaped_noise_time
+from tests.excitation.welch_bands import assert_bands_match
+
+CLASSES = "ABCDEFGH"
+
+
+def _class_table():
+    path = resources.files("ridecomfort.excitation") / "data" / "iso8608_classes.csv"
+    rows = [line for line in path.read_text().splitlines() if not line.startswith("#")]
+    table = {}
+    for row in csv.DictReader(rows):
+        value = {
+            key: (float(cell) * 1e-6 if cell else None)
+            for key, cell in row.items()
+            if key != "class"
+        }
+        table[row["class"]] = (
+            value["lower_1e-6_m3"],
+            value["geometric_mean_1e-6_m3"],
+            value["upper_1e-6_m3"],
+        )
+    return table
+
+
+def test_class_constants_after_reference_table_4_2():
+    table = _class_table()
+    assert list(table) == list(ISO8608_CLASSES)
+    for letter, limits in ISO8608_CLASSES.items():
+        for expected, value in zip(table[letter], limits, strict=True):
+            assert (expected is None and value is None) or value == pytest.approx(expected)
+    assert list(ISO8608_CLASSES) == list(CLASSES)
+
+
+@pytest.mark.parametrize("letter", CLASSES)
+def test_psd_at_n0_and_chosen_n_for_every_class_after_reference_7_5(letter):
+    mean = _class_table()[letter][1]
+    road = ISO8608(letter)
+    assert road.psd(0.1) == pytest.approx(mean, rel=1e-12)
+    # REFERENCE.md §7.5: Gd(n = 1 cycle/m) = Gd(n0)/100
+    assert road.psd(1.0) == pytest.approx(mean / 100.0, rel=1e-12)
+    # (n/n0)^-2 at n = 0.025 and 2.5 cycles/m: factors 16 and 1/625
+    assert road.psd([0.025, 2.5]) == pytest.approx([16.0 * mean, mean / 625.0], rel=1e-12)
+    # REFERENCE.md §7.5: Gd(Ω0 = 1 rad/m) = 0.062832 Gd(n0); Gd_Ω(Ω) = Gd(Ω/2π) / 2π
+    angular = road.psd(1.0 / (2.0 * math.pi)) / (2.0 * math.pi)
+    assert angular == pytest.approx(0.062832 * mean, rel=1e-5)
+
+
+def test_class_c_angular_value_after_reference_7_5():
+    angular = ISO8608("C").psd(1.0 / (2.0 * math.pi)) / (2.0 * math.pi)
+    assert angular == pytest.approx(1.6085e-5, rel=1e-4)
+
+
+def test_psd_is_zero_outside_the_spatial_frequency_range():
+    road = ISO8608("C", spatial_frequency_range=(0.05, 1.0))
+    assert road.psd([0.049, 1.01]) == pytest.approx([0.0, 0.0])
+    assert road.psd(0.05) == pytest.approx(256e-6 * 4.0)
+
+
+# r.m.s. heights of class-mean profiles [mm], REFERENCE.md §7.5
+RMS_TABLE_MM = {
+    (0.011, 2.83): ["3.81", "7.61", "15.23", "30.45", "60.90", "121.8", "243.6", "487.2"],
+    (0.01, 4.0): ["3.99", "7.99", "15.98", "31.96", "63.92", "127.8", "255.7", "511.4"],
+}
+
+
+@pytest.mark.parametrize("band", list(RMS_TABLE_MM))
+def test_rms_of_class_means_after_reference_table_7_5(band):
+    for letter, text in zip(CLASSES, RMS_TABLE_MM[band], strict=True):
+        decimals = len(text.split(".")[1])
+        half_last_digit = 0.5 * 10.0**-decimals
+        assert ISO8608(letter).rms(band) * 1e3 == pytest.approx(float(text), abs=half_last_digit)
+
+
+def test_class_limits_and_levels():
+    assert ISO8608("C", level="upper").gd_n0 == pytest.approx(512e-6)
+    assert ISO8608("C", level="lower").gd_n0 == pytest.approx(128e-6)
+    assert ISO8608(gd_n0=256e-6).road_class == "C"
+    assert ISO8608(gd_n0=128e-6).road_class == "C"  # a shared limit goes to the rougher class
+    assert ISO8608(gd_n0=1e-7).road_class == "A"
+    assert ISO8608(gd_n0=1.0).road_class == "H"
+    assert ISO8608(gd_n0="256e-6 m^3").gd_n0 == pytest.approx(256e-6)
+    with pytest.raises(ModelError, match="class A has no lower"):
+        ISO8608("A", level="lower")
+
+
+def test_psd_at_speed_is_spatial_psd_over_speed():
+    road = ISO8608("C")
+    # f = 2 Hz at 20 m/s is n = n0: G = Gd(n0) / v
+    assert road.psd_at_speed([2.0], 20.0) == pytest.approx([256e-6 / 20.0])
+    both = road.psd_at_speed([2.0, 4.0], [10.0, 20.0])
+    assert both.shape == (2, 2)
+    assert both[0, 0] == pytest.approx(road.psd(0.2) / 10.0)
+
+
+@settings(max_examples=30, deadline=None)
+@given(speed=st.floats(1.0, 60.0), low=st.floats(0.011, 0.5), octaves=st.floats(1.0, 6.0))
+def test_variance_in_time_frequency_equals_variance_in_space(speed, low, octaves):
+    """∫ G(f) df over the band at any speed equals ∫ Gd(n) dn (the speed only maps n to f)."""
+    high = min(low * 2**octaves, 2.83)
+    road = ISO8608("D")
+    f = np.geomspace(low * speed * (1 + 1e-12), high * speed * (1 - 1e-12), 20001)
+    in_time = np.trapezoid(road.psd_at_speed(f, speed), f)
+    assert in_time == pytest.approx(road.rms((low, high)) ** 2, rel=1e-6)
+
+
+# ------------------------------------------------------------------ realisations
+
+LENGTH, SPACING = 10_000.0, 0.05
+SEGMENT = 4096  # 204.8 m: resolves 0.05 cycles/m with 10 bins
+
+
+def _welch(z):
+    n, psd = welch(z, fs=1.0 / SPACING, nperseg=SEGMENT, noverlap=SEGMENT // 2)
+    return n, psd, 2 * z.size // SEGMENT - 1
+
+
+@pytest.mark.parametrize("method", ["harmonic", "ifft"])
+def test_realised_psd_matches_target_by_welch(method):
+    road = ISO8608("C")
+    profile = road.profile(LENGTH, SPACING, seed=11, method=method)
+    n, psd, segments = _welch(profile.z)
+    # 0.05–2.0 cycles/m: away from the band edges, where the Welch window smears the
+    # realisation's sharp cut-offs at 0.011 and 2.83 cycles/m
+    assert_bands_match(n, psd, road.psd(n), 0.05, 2.0, segments)
+
+
+def test_harmonic_rms_is_exact_after_reference_table_7_5():
+    """Random phases, fixed amplitudes, one period: the variance is Σ G Δn exactly."""
+    profile = ISO8608("C").profile(2000.0, SPACING, seed=4)
+    assert profile.rms() * 1e3 == pytest.approx(15.23, abs=0.005)
+    assert profile.z.mean() == pytest.approx(0.0, abs=1e-12)
+
+
+def test_ifft_rms_within_its_sampling_error():
+    """Gaussian coefficients: each harmonic's power is exponential, so the sample variance
+    has a relative s.d. of sqrt(Σ P_k^2) / Σ P_k (P_k the mean power per harmonic)."""
+    road = ISO8608("C")
+    k = np.arange(1, int(2.83 * LENGTH) + 2)
+    n_k = k / (LENGTH + SPACING)
+    power = np.where((n_k >= 0.011) & (n_k <= 2.83), 256e-6 * (n_k / 0.1) ** -2, 0.0)
+    relative_sd_variance = math.sqrt(np.sum(power**2)) / power.sum()
+    for seed in (1, 2, 3):
+        variance = road.profile(LENGTH, SPACING, seed=seed, method="ifft").rms() ** 2
+        target = road.rms() ** 2
+        assert abs(variance / target - 1.0) < 4.0 * relative_sd_variance
+
+
+def test_shaped_noise_psd_and_rms_match_its_filter():
+    road = ISO8608("C")
+    profile = road.profile(20_000.0, SPACING, seed=5, method="shaped_noise")
+    n, psd, segments = _welch(profile.z)
+    n00 = 0.011
+    target = 256e-6 * 0.1**2 / (n**2 + n00**2)
+    # up to 1 cycle/m: aliasing of the unbounded filter spectrum stays below 0.5 % there
+    assert_bands_match(n, psd, target, 0.05, 1.0, segments)
+    # stationary variance π Gd n0^2 / (2 n00); the sample variance of an OU process over L
+    # has a relative s.d. of sqrt(2 / (a L)), a = 2π n00
+    variance = math.pi * 256e-6 * 0.1**2 / (2 * n00)
+    relative_sd = math.sqrt(2.0 / (2 * math.pi * n00 * profile.length))
+    assert abs(profile.rms() ** 2 / variance - 1.0) < 4.0 * relative_sd
+
+
+def test_profiles_reproducible_by_seed():
+    road = ISO8608("B")
+    for method in ("harmonic", "ifft", "shaped_noise"):
+        first = road.profile(500.0, 0.1, seed=9, method=method)
+        again = road.profile(500.0, 0.1, seed=np.random.default_rng(9), method=method)
+        other = road.profile(500.0, 0.1, seed=10, method=method)
+        np.testing.assert_array_equal(first.z, again.z)
+        assert not np.allclose(first.z, other.z)
+
+
+def test_seed_eq4_amplitude_doubles_the_variance():
+    """Commercial-vehicle seed eq. 4 writes 2 sqrt(G Δn) sin(...): its variance is twice
+    its own eq. 3 (Σ G Δn); the library's sqrt(2 G Δn) gives eq. 3."""
+    length = 1000.0
+    x = np.arange(0.0, length, 0.05)
+    dn = 1.0 / length
+    n_mid = np.arange(0.011, 2.83, dn) + dn / 2
+    g = 64e-6 * (n_mid / 0.1) ** -2
+    theta = np.random.default_rng(0).uniform(0, 2 * np.pi, n_mid.size)
+    q = np.zeros_like(x)
+    for start in range(0, n_mid.size, 500):  # the seed's eq. 4, summed as printed
+        block = slice(start, start + 500)
+        q += np.sin(2 * np.pi * np.outer(x, n_mid[block]) + theta[block]) @ (
+            2 * np.sqrt(g[block] * dn)
+        )
+    eq3_variance = np.sum(g * dn)
+    assert q.var() / eq3_variance == pytest.approx(2.0, rel=0.02)
+    library = ISO8608("B").profile(length, 0.05, seed=0).rms() ** 2
+    assert library / ISO8608("B").rms() ** 2 == pytest.approx(1.0, rel=1e-3)
+
+
+def test_shaped_noise_check_after_reference_7_5():
+    """Gq = 256e-6, n0 = 0.1, n00 = 0.011, u = 20 m/s, Δt = 2 ms: PSD / (Gq n0^2/(n^2+n00^2))
+    is 1.0 ± 0.03 with var(w) = 1/(2Δt), and about 2 with var(w) = 1/Δt."""
+    u, dt, n00 = 20.0, 0.002, 0.011
+    t, z = shaped_noise_time(256e-6, u, 1000.0, 1.0 / dt, seed=3)
+    n, psd = welch(z, fs=1.0 / (u * dt), nperseg=8192)
+    band = (n > 0.05) & (n < 1.0)
+    target = 256e-6 * 0.1**2 / (n[band] ** 2 + n00**2)
+    assert np.mean(psd[band] / target) == pytest.approx(1.0, abs=0.03)
+    # the same filter by Euler steps with white noise of variance 1/Δt (written here)
+    rng = np.random.default_rng(3)
+    w = rng.standard_normal(t.size) / math.sqrt(dt)
+    euler = np.zeros_like(t)
+    a, b = 2 * math.pi * n00 * u, 2 * math.pi * 0.1 * math.sqrt(256e-6 * u)
+    for k in range(t.size - 1):
+        euler[k + 1] = euler[k] + dt * (-a * euler[k] + b * w[k])
+    n, psd = welch(euler, fs=1.0 / (u * dt), nperseg=8192)
+    assert np.mean(psd[band] / target) == pytest.approx(2.0, abs=0.1)
+
+
+def test_quarter_truck_seed_eq8_is_off():
+    """Seed eq. 8, ż = 2π n0 z + sqrt(G0 V) W0: as printed it is unstable; with the sign
+    made stable its PSD is G0 V/((2πf)^2 + (2π n0)^2) against the correct
+    (2π n0)^2 Gq V/((2πf)^2 + (2π n00 V)^2): about (2π n0)^-2 = 2.53 times the ISO level
+    above the corners (r.m.s. 1.59 times), because it lacks the 2π n0 factor."""
+    g0, v, n0, n00 = 256e-6, 45.0 / 3.6, 0.1, 0.011
+    fs = 200.0
+    dt = 1.0 / fs
+    rng = np.random.default_rng(8)
+    steps = int(600 * fs)
+    w = rng.standard_normal(steps) * math.sqrt(1.0 / (2 * dt))  # unit one-sided PSD
+    printed = np.zeros(int(12 * fs))
+    for k in range(printed.size - 1):  # as printed: +2π n0 z
+        printed[k + 1] = printed[k] + dt * (
+            2 * math.pi * n0 * printed[k] + math.sqrt(g0 * v) * w[k]
+        )
+    assert abs(printed[-1]) > 100 * np.std(printed[: int(fs)])
+    decay = math.exp(-2 * math.pi * n0 * dt)  # the stable reading, discretised exactly
+    from scipy.signal import lfilter
+
+    # stationary variance of ż = -a z + b w (w of unit one-sided PSD) is b^2 / (4a)
+    gain = math.sqrt(g0 * v / (4 * 2 * math.pi * n0) * (1 - decay**2))
+    seed_form = lfilter([1.0], [1.0, -decay], rng.standard_normal(steps) * gain)
+    f, psd = welch(seed_form, fs=fs, nperseg=4096)
+    band = (f > 2.0) & (f < 20.0)
+    correct = (
+        (2 * math.pi * n0) ** 2
+        * g0
+        * v
+        / ((2 * math.pi * f[band]) ** 2 + (2 * math.pi * n00 * v) ** 2)
+    )
+    ratio = np.mean(psd[band] / correct)
+    expected = (
+        np.mean(
+            ((2 * math.pi * f[band]) ** 2 + (2 * math.pi * n00 * v) ** 2)
+            / ((2 * math.pi * f[band]) ** 2 + (2 * math.pi * n0) ** 2)
+        )
+        / (2 * math.pi * n0) ** 2
+    )
+    assert expected == pytest.approx(2.533, rel=0.01)
+    # Welch over ~290 segments and ~370 bins: the mean ratio is good to well under 2 %
+    assert ratio == pytest.approx(expected, rel=0.03)
+
+
+# ------------------------------------------------------------------ bad input
+
+
+def test_unknown_class_lists_the_valid_ones():
+    with pytest.raises(
+        ModelError, match=r"unknown ISO 8608 road class 'J'.*A, B, C, D, E, F, G, H"
+    ):
+        ISO8608("J")
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "message"),
+    [
+        ({"road_class": "C", "gd_n0": 1e-4}, "either a road class"),
+        ({}, "either a road class"),
+        ({"road_class": "C", "spatial_frequency_range": (2.0, 1.0)}, "is empty"),
+        ({"road_class": "C", "spatial_frequency_range": (0.0, 1.0)}, "is empty"),
+        ({"gd_n0": -1e-4}, "must be positive"),
+        ({"road_class": "C", "waviness": 0.0}, "waviness must be positive"),
+        ({"road_class": "C", "coherence": "isotropc"}, "did you mean 'isotropic'"),
+    ],
+)
+def test_bad_road_definitions(kwargs, message):
+    with pytest.raises(ModelError, match=message):
+        ISO8608(**kwargs)
+
+
+def test_bad_profile_requests():
+    road = ISO8608("C")
+    with pytest.raises(ModelError, match=r"below 1/\(2 n_max\) = 0.176678 m"):
+        road.profile(100.0, 0.2, seed=0)
+    with pytest.raises(ModelError, match="spacing must be positive"):
+        road.profile(100.0, 0.0, seed=0)
+    with pytest.raises(ModelError, match="length must be positive"):
+        road.profile(-5.0, 0.05, seed=0)
+    with pytest.raises(ModelError, match="pass seed="):
+        road.profile(100.0, 0.05)
+    with pytest.raises(ModelError, match="did you mean 'ifft'"):
+        road.profile(100.0, 0.05, seed=0, method="iff")
+    with pytest.raises(ModelError, match="w = 2 only"):
+        ISO8608(gd_n0=1e-4, waviness=2.5).profile(100.0, 0.05, seed=0, method="shaped_noise")
+
+
+def test_public_names_reachable_from_the_package():
+    road = rc.excitation.ISO8608("C")
+    profile = road.profile(length=200.0, spacing=0.05, seed=0, method="harmonic")
+    same = rc.excitation.Profile(x=profile.x, z=profile.z)
+    assert same.x.shape == profile.z.shape
+    assert hasattr(rc.excitation.classify_iso8608(road.profile(2000.0, 0.05, seed=1)), "road_class")
