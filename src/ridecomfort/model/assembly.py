@@ -10,9 +10,12 @@ from __future__ import annotations
 
 import numpy as np
 
+from ridecomfort.errors import ModelError
 from ridecomfort.model.elements import DeflectionCoordinate, End
+from ridecomfort.model.frequency_dependent import FrequencyDependentTerm
 from ridecomfort.model.kinematics import (
     RIGID_DOFS,
+    ROTATIONS,
     TRANSLATIONS,
     point_translation_matrix,
     rotation_matrix,
@@ -28,29 +31,55 @@ _UNITS = {
 
 
 class _Layout:
-    """DOF numbering and the kinematic rows of points and rotations."""
+    """DOF numbering and the kinematic rows of points and rotations.
+
+    A rigid body's point at ``r`` moves by ``u + theta x (r - r0)``; a flexible body's adds
+    ``sum_n phi_n(r) eta_n`` over its modes; a jointed body's point moves with its parent's
+    joint point plus ``theta x (r - r_joint)``.
+    """
 
     def __init__(self, spec: ModelSpec):
         self.spec = spec
         self.dofs: list[str] = []
-        self.columns: dict[str, list[int]] = {}  # body -> global indices of its dofs
+        self.columns: dict[str, list[int]] = {}  # body -> global indices of its rigid dofs
         self.local: dict[str, list[int]] = {}  # body -> indices of its dofs in RIGID_DOFS
+        self.modal: dict[str, list[int]] = {}  # body -> global indices of its modal coordinates
         for body in spec.bodies.values():
             start = len(self.dofs)
             self.dofs.extend(f"{body.name}.{dof}" for dof in body.dofs)
             self.columns[body.name] = list(range(start, len(self.dofs)))
             self.local[body.name] = [RIGID_DOFS.index(dof) for dof in body.dofs]
+            start = len(self.dofs)
+            self.dofs.extend(f"{body.name}.{mode.name}" for mode in body.modes)
+            self.modal[body.name] = list(range(start, len(self.dofs)))
         self.inputs = list(spec.inputs)
 
-    def translation(self, body: str, at: np.ndarray) -> np.ndarray:
-        """(3, n_dofs): translation of a point of `body` in the vehicle frame."""
+    def translation(self, body: str, at: np.ndarray, modes: bool = True) -> np.ndarray:
+        """(3, n_dofs): translation of a point of `body` in the vehicle frame.
+
+        ``modes=False`` leaves out a flexible body's modal part (its rigid motion only).
+        """
+        info = self.spec.bodies[body]
         rows = np.zeros((3, len(self.dofs)))
-        offset = at - self.spec.bodies[body].position
-        rows[:, self.columns[body]] = point_translation_matrix(offset)[:, self.local[body]]
+        if info.joint is not None:
+            parent, joint_at = info.joint
+            rows += self.translation(parent, joint_at)
+            offset = at - joint_at
+        else:
+            offset = at - info.position
+        rows[:, self.columns[body]] += point_translation_matrix(offset)[:, self.local[body]]
+        if modes:
+            for column, mode in zip(self.modal[body], info.modes, strict=True):
+                try:
+                    rows[:, column] += mode.shape_at(np.asarray(at, dtype=float))
+                except ModelError as error:
+                    raise ModelError(
+                        f"flexible body '{body}': {error.args[0]}", source=self.spec.name
+                    ) from None
         return rows
 
     def rotation(self, body: str) -> np.ndarray:
-        """(3, n_dofs): small rotation vector of `body`."""
+        """(3, n_dofs): small rotation vector of `body` (rigid part; absolute angles)."""
         rows = np.zeros((3, len(self.dofs)))
         rows[:, self.columns[body]] = rotation_matrix()[:, self.local[body]]
         return rows
@@ -78,22 +107,35 @@ def assemble(spec: ModelSpec) -> LinearSystem:
     layout = _Layout(spec)
     n_dofs, n_inputs = len(layout.dofs), len(layout.inputs)
 
+    # M = sum over bodies of m T^T T + R^T J R (T: translation rows of the centre of gravity,
+    # R: rotation rows, J: principal inertias about it), plus the modal masses of flexible
+    # bodies (modes uncoupled from rigid motion, see model/flexible.py) and point masses.
     mass = np.zeros((n_dofs, n_dofs))
     gravity_load = np.zeros(n_dofs)
-    for body in spec.bodies.values():
-        for index, dof in zip(layout.columns[body.name], body.dofs, strict=True):
-            mass[index, index] = body.mass if dof in TRANSLATIONS else body.inertia[dof]
-            if dof == "z":
-                gravity_load[index] = -body.mass * spec.gravity
-
     stiffness = np.zeros((n_dofs, n_dofs))
     damping = np.zeros((n_dofs, n_dofs))
+    for body in spec.bodies.values():
+        centre = layout.translation(body.name, body.position, modes=False)
+        rotation = layout.rotation(body.name)
+        inertia = np.diag([body.inertia.get(rotation_name, 0.0) for rotation_name in ROTATIONS])
+        mass += body.mass * centre.T @ centre + rotation.T @ inertia @ rotation
+        gravity_load -= body.mass * spec.gravity * centre[2]
+        for column, mode in zip(layout.modal[body.name], body.modes, strict=True):
+            mass[column, column] += mode.modal_mass
+            stiffness[column, column] += mode.stiffness
+            damping[column, column] += mode.damping
+    for point_mass in spec.point_masses:
+        rows = layout.translation(point_mass.body, point_mass.at)
+        mass += point_mass.mass * rows.T @ rows
+        gravity_load -= point_mass.mass * spec.gravity * rows[2]
+
     input_stiffness = np.zeros((n_dofs, n_inputs))
     input_damping = np.zeros((n_dofs, n_inputs))
 
     names: list[str] = []
     units: dict[str, str] = {}
     nonlinear: list[NonlinearForce] = []
+    dependent: list[FrequencyDependentTerm] = []
     rows_d, rows_v, rows_a, feed_d, feed_v = [], [], [], [], []
 
     def add_output(name, unit, disp=None, vel=None, acc=None, input_d=None, input_v=None):
@@ -112,7 +154,8 @@ def assemble(spec: ModelSpec) -> LinearSystem:
 
     identity = np.eye(n_dofs)
     for index, dof in enumerate(layout.dofs):
-        kind = "translation" if dof.rsplit(".", 1)[1] in TRANSLATIONS else "rotation"
+        last = dof.rsplit(".", 1)[1]
+        kind = "translation" if last in TRANSLATIONS or last.startswith("mode") else "rotation"
         add_motion(dof, identity[index], kind)
 
     for body in spec.bodies.values():
@@ -157,6 +200,10 @@ def assemble(spec: ModelSpec) -> LinearSystem:
             )
             if coordinate.law is not None:
                 nonlinear.append(NonlinearForce(label, g_q, g_u, coordinate.law))
+            if getattr(element, "table", None) is not None:
+                dependent.append(
+                    FrequencyDependentTerm(label, g_q, g_u, element.table, k, element.fit)
+                )
 
     def stack(rows, width):
         return np.array(rows).reshape(len(rows), width)
@@ -182,6 +229,8 @@ def assemble(spec: ModelSpec) -> LinearSystem:
         ),
         output_units=units,
         nonlinear=tuple(nonlinear),
+        frequency_dependent=tuple(dependent),
+        transfer_outputs=dict(spec.transfer_outputs),
         positions={
             position.name: (position.kind, position.axes) for position in spec.positions.values()
         },

@@ -9,8 +9,10 @@ names start the dotted parameter and output names (``cabin.mass``, ``seat_suspen
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
+from pathlib import Path
 from types import MappingProxyType
 
 import numpy as np
@@ -23,8 +25,17 @@ from ridecomfort.model.elements import (
     Element,
     ModelContext,
 )
+from ridecomfort.model.flexible import (
+    BEAM_THEORIES,
+    END_CONDITIONS,
+    ModalCoordinate,
+    beam_modes,
+    read_shape_table,
+)
+from ridecomfort.model.frequency_dependent import collect  # registers its element kind
 from ridecomfort.model.kinematics import RIGID_DOFS, ROTATIONS, TRANSLATIONS
 from ridecomfort.model.reader import ParameterSlot, Reader
+from ridecomfort.units import to_si
 
 STANDARD_GRAVITY = 9.80665  # m/s^2, the conventional value (CGPM 1901)
 
@@ -38,9 +49,47 @@ TOP_LEVEL_KEYS = (
     "inputs",
     "elements",
     "positions",
+    "occupants",
+    "transfer_outputs",
     "sources",
 )
-BODY_KEYS = ("mass", "inertia", "position", "dofs", "points", "source", "notes", "description")
+BODY_KEYS = (
+    "mass",
+    "inertia",
+    "position",
+    "dofs",
+    "points",
+    "flexible",
+    "joint",
+    "source",
+    "notes",
+    "description",
+)
+FLEXIBLE_KEYS = (
+    "modes_used",
+    "direction",
+    "damping_ratio",
+    "beam",
+    "frequencies",
+    "modal_masses",
+    "table",
+    "modes",
+    "source",
+    "notes",
+)
+BEAM_KEYS = (
+    "x_start",
+    "length",
+    "ends",
+    "theory",
+    "bending_stiffness",
+    "mass_per_length",
+    "rotary_inertia_per_length",
+    "elements",
+    "source",
+    "notes",
+)
+MODE_KEYS = ("frequency", "modal_mass", "damping_ratio", "shape", "source", "notes")
 INPUT_KEYS = ("position", "direction", "source", "notes", "description")
 POSITION_KEYS = ("kind", "point", "axes", "source", "notes", "description")
 
@@ -58,6 +107,10 @@ POSITION_KINDS = (
 @dataclass(frozen=True)
 class Body:
     """A rigid body with a subset of the six rigid-body DOFs.
+
+    A body may also carry modal coordinates (``flexible``: :mod:`ridecomfort.model.flexible`)
+    or hang on a joint (``joint``): then it has rotational DOFs only, absolute small angles,
+    and its points move with the parent body's joint point plus its own rotation about it.
 
     Attributes
     ----------
@@ -79,6 +132,20 @@ class Body:
     position: NDArray[np.float64]
     dofs: tuple[str, ...]
     points: Mapping[str, NDArray[np.float64]]
+    #: elastic modes (empty for a rigid body or with ``flexible.modes_used = 0``)
+    modes: tuple[ModalCoordinate, ...] = ()
+    #: ``(parent body, joint point [m])`` for a body jointed to another, else None
+    joint: tuple[str, NDArray[np.float64]] | None = None
+
+
+@dataclass(frozen=True)
+class PointMass:
+    """A mass moving rigidly with a point of a body (e.g. an occupant's non-moving mass)."""
+
+    name: str
+    body: str
+    at: NDArray[np.float64]
+    mass: float
 
 
 @dataclass(frozen=True)
@@ -119,6 +186,13 @@ class ModelSpec:
     positions: Mapping[str, Position]
     parameters: Mapping[str, ParameterSlot] = field(repr=False)
     vectors: Mapping[str, tuple] = field(repr=False)
+    point_masses: tuple[PointMass, ...] = ()
+    #: occupant name -> what it expanded to (``human.Occupant``)
+    occupants: Mapping[str, object] = field(default_factory=dict)
+    #: element name -> frequency-dependent element (``frequency_dependent``)
+    frequency_dependent: Mapping[str, object] = field(default_factory=dict)
+    #: output name -> measured transfer function applied to another output
+    transfer_outputs: Mapping[str, object] = field(default_factory=dict)
 
 
 def _names(reader: Reader, document: dict, section: str) -> dict:
@@ -200,7 +274,311 @@ def _parse_body(reader: Reader, name: str, table: dict) -> Body:
             parameter=f"{name}.points.{point}",
             path=path + ("points",),
         )
-    return Body(name, mass, MappingProxyType(inertia), position, dofs, MappingProxyType(points))
+    joint = None
+    if "joint" in table:
+        joint_table = reader.table(table["joint"], f"{field_name}.joint")
+        reader.check_keys(
+            joint_table, f"{field_name}.joint", ("body", "at"), required=("body", "at")
+        )
+        translations = [dof for dof in dofs if dof in TRANSLATIONS]
+        if translations:
+            raise reader.error(
+                f"{field_name}.dofs",
+                "a jointed body has rotational DOFs only (its joint point follows the parent); "
+                f"drop {', '.join(translations)}",
+            )
+        at = reader.vector(
+            joint_table,
+            "at",
+            field_name=f"{field_name}.joint",
+            parameter=f"{name}.joint.at",
+            path=path + ("joint",),
+        )
+        joint = (str(joint_table["body"]), at)
+    modes: tuple[ModalCoordinate, ...] = ()
+    if "flexible" in table:
+        if joint is not None:
+            raise reader.error(f"{field_name}.flexible", "a jointed body cannot be flexible")
+        modes = _parse_flexible(reader, name, table["flexible"], mass, position, points)
+    return Body(
+        name,
+        mass,
+        MappingProxyType(inertia),
+        position,
+        dofs,
+        MappingProxyType(points),
+        modes,
+        joint,
+    )
+
+
+def _model_folder(reader: Reader) -> Path:
+    source = Path(reader.source)
+    return source.parent if source.suffix else Path.cwd()
+
+
+def _parse_flexible(
+    reader: Reader,
+    name: str,
+    raw: dict,
+    body_mass: float,
+    body_position: NDArray[np.float64],
+    points: Mapping[str, NDArray[np.float64]],
+) -> tuple[ModalCoordinate, ...]:
+    """Modal coordinates of ``[bodies.NAME.flexible]`` (see :mod:`ridecomfort.model.flexible`)."""
+    field_name = f"bodies.{name}.flexible"
+    path = ("bodies", name, "flexible")
+    table = reader.table(raw, field_name)
+    reader.check_keys(table, field_name, FLEXIBLE_KEYS)
+    sources = [key for key in ("beam", "table", "modes") if key in table]
+    if "table" in table and "modes" in table:
+        sources = ["table"]  # a table gives the shapes, 'modes' their properties
+    if len(sources) != 1:
+        raise reader.error(
+            field_name,
+            "give the mode shapes by exactly one of 'beam' (uniform beam), 'table' (CSV of "
+            "shapes, with 'modes' for their frequency and modal mass) or 'modes' (with a "
+            "'shape' value per named point)",
+        )
+    direction = reader.direction(table.get("direction", "z"), f"{field_name}.direction")
+    default_zeta = reader.quantity(
+        table,
+        "damping_ratio",
+        "dimensionless",
+        field_name=field_name,
+        parameter=f"{name}.flexible.damping_ratio",
+        path=path,
+        default=0.0,
+        minimum=0.0,
+    )
+    shapes: list  # functions x -> scalar shape value along `direction`
+    frequencies: list[float] = []
+    masses: list[float] = []
+    zetas: list[float] = []
+
+    def list_of(key: str, dimension: str, count: int) -> list[float]:
+        values = table[key]
+        if not isinstance(values, list) or len(values) != count:
+            raise reader.error(
+                f"{field_name}.{key}", f"expected a list of {count} values ({dimension})"
+            )
+        what = "frequency" if key == "frequencies" else "modal_mass"
+        result = []
+        for index in range(count):
+            full = f"{field_name}.{key}[{index}]"
+            value = to_si(values[index], dimension, source=reader.source, field=full)
+            reader.check_bounds(full, value, dimension, None, True)
+            values[index] = value
+            reader.parameters[f"{name}.mode{index + 1}.{what}"] = ParameterSlot(
+                path + (key, index), dimension, None, True
+            )
+            result.append(value)
+        return result
+
+    if sources == ["beam"]:
+        beam_field = f"{field_name}.beam"
+        beam = reader.table(table["beam"], beam_field)
+        reader.check_keys(beam, beam_field, BEAM_KEYS, required=("length",))
+
+        def beam_quantity(key, dimension, default=None, signed=False):
+            return reader.quantity(
+                beam,
+                key,
+                dimension,
+                field_name=beam_field,
+                parameter=f"{name}.flexible.beam.{key}",
+                path=path + ("beam",),
+                default=default,
+                positive=default is None,
+                minimum=None if signed else 0.0,
+            )
+
+        length = beam_quantity("length", "length")
+        count = 0
+        if "frequencies" in table:
+            if not isinstance(table["frequencies"], list) or not table["frequencies"]:
+                raise reader.error(f"{field_name}.frequencies", "expected a list of frequencies")
+            count = len(table["frequencies"])
+        elif "bending_stiffness" not in beam:
+            raise reader.error(
+                f"{beam_field}.bending_stiffness",
+                "a beam needs bending_stiffness (N*m^2), or measured 'frequencies' for its "
+                "modes (then only the shapes come from the beam)",
+            )
+        n_default = count or 2
+        ends = beam.get("ends", ["free", "free"])
+        if (
+            not isinstance(ends, list)
+            or len(ends) != 2
+            or any(e not in END_CONDITIONS for e in ends)
+        ):
+            raise reader.error(
+                f"{beam_field}.ends", f"expected two of {', '.join(END_CONDITIONS)}, got {ends!r}"
+            )
+        theory = reader.string(beam, "theory", beam_field, default="euler_bernoulli")
+        if theory not in BEAM_THEORIES:
+            raise reader.error(
+                f"{beam_field}.theory", unknown("beam theory", theory, BEAM_THEORIES)
+            )
+        mass_per_length = beam_quantity(
+            "mass_per_length", "linear_density", default=body_mass / length
+        )
+        # with measured frequencies the shapes do not depend on EI: any positive value
+        bending = beam_quantity("bending_stiffness", "bending_stiffness", default=1.0)
+        rotary = beam_quantity("rotary_inertia_per_length", "linear_inertia", default=0.0)
+        x_start = beam_quantity(
+            "x_start", "length", default=float(body_position[0]) - length / 2, signed=True
+        )
+        elements = beam.get("elements", 60)
+        if not isinstance(elements, int) or elements < 4:
+            raise reader.error(f"{beam_field}.elements", "expected an integer >= 4")
+        if not math.isfinite(mass_per_length) or mass_per_length <= 0:
+            raise reader.error(f"{beam_field}.mass_per_length", "must be positive (kg/m)")
+        try:
+            result = beam_modes(
+                length,
+                bending,
+                mass_per_length,
+                ends,
+                n_default,
+                theory,
+                rotary,
+                x_start,
+                elements,
+            )
+        except ModelError as error:
+            raise reader.error(beam_field, str(error)) from None
+        frequencies = (
+            list_of("frequencies", "frequency", count)
+            if "frequencies" in table
+            else list(result.frequencies_hz)
+        )
+        masses = (
+            list_of("modal_masses", "mass", len(frequencies))
+            if "modal_masses" in table
+            else list(result.modal_masses[: len(frequencies)])
+        )
+        zetas = [default_zeta] * len(frequencies)
+        shapes = [
+            (lambda point, n=n: float(result.shape(point[0])[n])) for n in range(len(frequencies))
+        ]
+    else:
+        raw_modes = table.get("modes")
+        if not isinstance(raw_modes, list) or not raw_modes:
+            raise reader.error(
+                f"{field_name}.modes",
+                "expected a list of tables {frequency = ..., modal_mass = ..., "
+                "damping_ratio = ...}",
+            )
+        shape_table = None
+        if sources == ["table"]:
+            file_name = reader.string(table, "table", field_name)
+            try:
+                shape_table = read_shape_table(_model_folder(reader) / file_name)
+            except ModelError as error:
+                raise reader.error(f"{field_name}.table", str(error)) from None
+            if len(shape_table.modes) < len(raw_modes):
+                raise reader.error(
+                    f"{field_name}.table",
+                    f"{len(raw_modes)} modes but the table has only {list(shape_table.modes)}",
+                )
+        shapes = []
+        for index, mode in enumerate(raw_modes):
+            mode_field = f"{field_name}.modes[{index}]"
+            mode = reader.table(mode, mode_field)
+            reader.check_keys(mode, mode_field, MODE_KEYS, required=("frequency", "modal_mass"))
+            mode_path = path + ("modes", index)
+            label = f"{name}.mode{index + 1}"
+            frequencies.append(
+                reader.quantity(
+                    mode,
+                    "frequency",
+                    "frequency",
+                    field_name=mode_field,
+                    parameter=f"{label}.frequency",
+                    path=mode_path,
+                    positive=True,
+                )
+            )
+            masses.append(
+                reader.quantity(
+                    mode,
+                    "modal_mass",
+                    "mass",
+                    field_name=mode_field,
+                    parameter=f"{label}.modal_mass",
+                    path=mode_path,
+                    positive=True,
+                )
+            )
+            zetas.append(
+                reader.quantity(
+                    mode,
+                    "damping_ratio",
+                    "dimensionless",
+                    field_name=mode_field,
+                    parameter=f"{label}.damping_ratio",
+                    path=mode_path,
+                    default=default_zeta,
+                    minimum=0.0,
+                )
+            )
+            if shape_table is not None:
+                shapes.append(lambda point, n=index: float(shape_table.shape(point[0])[n]))
+                continue
+            if "shape" not in mode:
+                raise reader.error(
+                    f"{mode_field}.shape",
+                    "give the shape value at each named point of the body, e.g. "
+                    "shape = { front_mount = 1.0, rear_mount = -0.8 }",
+                )
+            values = reader.table(mode["shape"], f"{mode_field}.shape")
+            reader.check_keys(values, f"{mode_field}.shape", points)
+            named = {point: float(values[point]) for point in values}
+            shapes.append(_point_shape(name, index, named, points))
+    n_total = len(frequencies)
+    used = reader.quantity(
+        table,
+        "modes_used",
+        "dimensionless",
+        field_name=field_name,
+        parameter=f"{name}.flexible.modes_used",
+        path=path,
+        default=float(n_total),
+        minimum=0.0,
+    )
+    if used != int(used) or used > n_total:
+        raise reader.error(
+            f"{field_name}.modes_used",
+            f"expected an integer from 0 (rigid) to {n_total} (all modes), got {used:g}",
+        )
+    return tuple(
+        ModalCoordinate(
+            f"mode{n + 1}",
+            masses[n],
+            frequencies[n],
+            zetas[n],
+            (lambda point, s=shapes[n]: s(point) * direction),
+        )
+        for n in range(int(used))
+    )
+
+
+def _point_shape(body: str, index: int, named: dict, points: Mapping):
+    def shape(point: NDArray[np.float64]) -> float:
+        for label, value in named.items():
+            if np.allclose(points[label], point, atol=1e-6):
+                return value
+        for label, at in points.items():
+            if np.allclose(at, point, atol=1e-6):
+                return 0.0 if label not in named else named[label]
+        raise ModelError(
+            f"mode {index + 1} of flexible body '{body}' has shape values only at its named "
+            f"points ({', '.join(named)}); attach elements there with point = '...'",
+            field=f"bodies.{body}.flexible.modes[{index}].shape",
+        )
+
+    return shape
 
 
 def _parse_input(reader: Reader, name: str, table: dict) -> Input:
@@ -288,8 +666,28 @@ def parse_model(document: Mapping, source: str = "<model>") -> ModelSpec:
         section: _names(reader, document, section)
         for section in ("bodies", "inputs", "elements", "positions")
     }
+    # occupants expand into generated bodies, elements and positions; those are parsed by a
+    # separate reader so that only the occupant's own keys become parameters
+    from ridecomfort.model.human import expand_occupant
+
+    generated: dict[str, dict] = {"bodies": {}, "elements": {}, "positions": {}}
+    fragment_reader = Reader(source)
+    occupants = {}
+    point_masses: list[PointMass] = []
+    for occupant_name, table in _names(reader, document, "occupants").items():
+        fragment = expand_occupant(reader, occupant_name, table, sections["bodies"])
+        occupants[occupant_name] = fragment.occupant
+        point_masses.extend(PointMass(*entry) for entry in fragment.point_masses)
+        for section in generated:
+            for entry, content in getattr(fragment, section).items():
+                if entry in sections[section] or entry in generated[section]:
+                    raise reader.error(
+                        f"occupants.{occupant_name}",
+                        f"occupant generates {section[:-1]} '{entry}', a name already in use",
+                    )
+                generated[section][entry] = content
     seen: dict[str, str] = {}
-    for section, table in sections.items():
+    for section, table in list(sections.items()) + list(generated.items()):
         for entry in table:
             if entry in seen:
                 raise reader.error(
@@ -302,6 +700,11 @@ def parse_model(document: Mapping, source: str = "<model>") -> ModelSpec:
         raise reader.error("bodies", "a model needs at least one body")
 
     bodies = {body: _parse_body(reader, body, table) for body, table in sections["bodies"].items()}
+    bodies |= {
+        body: _parse_body(fragment_reader, body, table)
+        for body, table in generated["bodies"].items()
+    }
+    _check_joints(reader, bodies)
     inputs = {
         entry: _parse_input(reader, entry, table) for entry, table in sections["inputs"].items()
     }
@@ -326,11 +729,20 @@ def parse_model(document: Mapping, source: str = "<model>") -> ModelSpec:
         elements[element_name] = ELEMENT_KINDS[kind](
             reader, element_name, table, ("elements", element_name), context
         )
+    for element_name, table in generated["elements"].items():
+        elements[element_name] = ELEMENT_KINDS[table["kind"]](
+            fragment_reader, element_name, table, ("elements", element_name), context
+        )
     _check_elements_act(reader, bodies, inputs, elements)
     positions = {
         entry: _parse_position(reader, entry, table, bodies)
         for entry, table in sections["positions"].items()
     }
+    positions |= {
+        entry: _parse_position(fragment_reader, entry, table, bodies)
+        for entry, table in generated["positions"].items()
+    }
+    frequency_dependent, transfer_outputs = collect(reader, document, elements)
     return ModelSpec(
         name=name,
         description=description,
@@ -342,7 +754,30 @@ def parse_model(document: Mapping, source: str = "<model>") -> ModelSpec:
         positions=MappingProxyType(positions),
         parameters=MappingProxyType(dict(reader.parameters)),
         vectors=MappingProxyType(dict(reader.vectors)),
+        point_masses=tuple(point_masses),
+        occupants=MappingProxyType(occupants),
+        frequency_dependent=MappingProxyType(frequency_dependent),
+        transfer_outputs=MappingProxyType(transfer_outputs),
     )
+
+
+def _check_joints(reader: Reader, bodies: Mapping[str, Body]) -> None:
+    """Joint parents exist and the joint chains end on a free body (no cycles)."""
+    for body in bodies.values():
+        seen = [body.name]
+        current = body
+        while current.joint is not None:
+            parent = current.joint[0]
+            if parent not in bodies:
+                raise reader.error(
+                    f"bodies.{current.name}.joint.body", unknown("body", parent, bodies)
+                )
+            if parent in seen:
+                raise reader.error(
+                    f"bodies.{body.name}.joint", f"joint chain is a loop: {' -> '.join(seen)}"
+                )
+            seen.append(parent)
+            current = bodies[parent]
 
 
 def _check_elements_act(
@@ -375,6 +810,9 @@ def _check_elements_act(
                     f"{coordinate.a.describe()} nor {coordinate.b.describe()} has a DOF that "
                     "moves its end in that direction",
                 )
+    for body in bodies.values():
+        if body.joint is not None:
+            connected.update((body.name, body.joint[0]))
     for body in bodies:
         if body not in connected:
             raise reader.error(
@@ -385,6 +823,9 @@ def _check_elements_act(
 def _moves_along(body: Body, at: NDArray[np.float64], direction: NDArray[np.float64]) -> bool:
     from ridecomfort.model.kinematics import point_translation_matrix
 
+    if body.joint is not None or body.modes:
+        return True  # the joint parent's or the modes' motion is checked at assembly
+
     columns = [RIGID_DOFS.index(dof) for dof in body.dofs]
     row = direction @ point_translation_matrix(at - body.position)[:, columns]
     return bool(np.any(np.abs(row) > 1e-12))
@@ -392,6 +833,7 @@ def _moves_along(body: Body, at: NDArray[np.float64], direction: NDArray[np.floa
 
 __all__ = [
     "Body",
+    "PointMass",
     "Input",
     "Position",
     "ModelSpec",

@@ -1,0 +1,360 @@
+"""Flexible bodies by modal superposition: beam modes and tabulated mode shapes.
+
+A flexible body moves as its rigid-body DOFs plus a sum of modes. A point at ``r`` moves by
+
+.. math::
+
+    u(r) = u_0 + \\theta \\times (r - r_0) + \\sum_n \\phi_n(r)\\, \\eta_n
+
+with ``eta_n`` the modal coordinate of mode ``n`` (DOF ``body.mode<n>``, in metres of
+displacement where the shape is 1) and ``phi_n(r)`` its shape (a vector, the mode's
+displacement direction times a scalar shape value). Each mode adds its modal equation
+
+.. math::
+
+    m_n \\ddot\\eta_n + 2 \\zeta_n \\omega_n m_n \\dot\\eta_n + \\omega_n^2 m_n \\eta_n
+    = \\sum_i \\phi_n(r_i) \\cdot f_i
+
+(the truck seed's eq. for ``Psi_n(t)``: modal mass ``m_n``, frequency ``omega_n``, damping
+ratio ``xi_n``, forces ``f_i`` at attachment points).
+
+Assumption (stated, not hidden): the modes are inertially uncoupled from the rigid motion,
+i.e. the mass matrix is block-diagonal between rigid DOFs and modal coordinates. This is exact
+for free-free modes about the mean axis of the body (they are mass-orthogonal to the rigid-body
+modes; Canavin & Likins 1977, "Floating reference frames for flexible spacecraft", J.
+Spacecraft 14(12)); for constrained modes it is the approximation the truck seed itself makes
+(its modal equation has no rigid-motion term).
+
+Mode shapes come from
+
+* a uniform beam (:func:`beam_modes`): Euler-Bernoulli or Rayleigh (with rotary inertia),
+  free, pinned or clamped ends, solved by Hermite-cubic finite elements (consistent mass;
+  the Rayleigh rotary-inertia matrix of Przemieniecki, *Theory of Matrix Structural
+  Analysis*, 1968, ch. 11). The Euler-Bernoulli result converges to the analytic
+  ``omega_n = (lambda_n L)^2 / L^2 sqrt(EI / (rho A))`` (tested against the tabulated roots
+  of ``cos(lambda L) cosh(lambda L) = 1`` etc.);
+* a table (:func:`read_shape_table`): a CSV of node positions along the body's x axis and
+  shape values per mode, e.g. exported from an FE modal analysis, interpolated linearly to the
+  attachment points;
+* values given per named point of the body.
+"""
+
+from __future__ import annotations
+
+import csv
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Literal
+
+import numpy as np
+import scipy.linalg
+from numpy.typing import ArrayLike, NDArray
+
+from ridecomfort.errors import ModelError
+from ridecomfort.units import SI_UNITS
+
+# beam properties read from model files: additive entries in the units registry
+SI_UNITS.setdefault("linear_density", "kg/m")
+SI_UNITS.setdefault("bending_stiffness", "N*m**2")
+SI_UNITS.setdefault("linear_inertia", "kg*m")
+
+EndCondition = Literal["free", "pinned", "clamped"]
+END_CONDITIONS = ("free", "pinned", "clamped")
+BEAM_THEORIES = ("euler_bernoulli", "rayleigh")
+
+#: analytic roots lambda_n L of the Euler-Bernoulli characteristic equations, for tests and
+#: documentation (Blevins, *Formulas for Natural Frequency and Mode Shape*, 1979, Table 8-1)
+EULER_BERNOULLI_ROOTS = {
+    ("free", "free"): (4.73004074, 7.85320462, 10.9956079, 14.1371655),
+    ("clamped", "clamped"): (4.73004074, 7.85320462, 10.9956079, 14.1371655),
+    ("pinned", "pinned"): tuple(np.pi * n for n in range(1, 5)),
+    ("clamped", "free"): (1.87510407, 4.69409113, 7.85475744, 10.9955407),
+    ("clamped", "pinned"): (3.92660231, 7.06858275, 10.2101761, 13.3517688),
+    ("free", "pinned"): (3.92660231, 7.06858275, 10.2101761, 13.3517688),
+}
+
+
+@dataclass(frozen=True)
+class BeamModes:
+    """Elastic modes of a uniform beam along x from ``x_start`` to ``x_start + length``.
+
+    Attributes
+    ----------
+    frequencies_hz
+        Natural frequencies [Hz], ascending, rigid-body modes excluded.
+    modal_masses
+        ``phi^T M phi`` of each mode [kg], with shapes scaled to a largest node value of 1.
+    nodes
+        Node positions along x [m].
+    node_values, node_slopes
+        Shape value [-] and slope [1/m] at the nodes, shape (n_nodes, n_modes).
+    """
+
+    x_start: float
+    length: float
+    frequencies_hz: NDArray[np.float64]
+    modal_masses: NDArray[np.float64]
+    nodes: NDArray[np.float64]
+    node_values: NDArray[np.float64]
+    node_slopes: NDArray[np.float64]
+
+    def shape(self, x: ArrayLike) -> NDArray[np.float64]:
+        """Shape values at positions ``x`` [m] by Hermite interpolation, shape (..., n_modes).
+
+        Raises
+        ------
+        ModelError
+            If a position lies outside the beam (by more than 1 mm).
+        """
+        x = np.asarray(x, dtype=float)
+        local = x - self.x_start
+        if np.any(local < -1e-3) or np.any(local > self.length + 1e-3):
+            raise ModelError(
+                f"position x = {np.ravel(x).tolist()} m lies outside the beam "
+                f"[{self.x_start:g}, {self.x_start + self.length:g}] m"
+            )
+        local = np.clip(local, 0.0, self.length)
+        h = self.nodes[1] - self.nodes[0]
+        element = np.minimum((local / h).astype(int), len(self.nodes) - 2)
+        s = local / h - element
+        h1 = 1 - 3 * s**2 + 2 * s**3
+        h2 = h * (s - 2 * s**2 + s**3)
+        h3 = 3 * s**2 - 2 * s**3
+        h4 = h * (-(s**2) + s**3)
+        v, t = self.node_values, self.node_slopes
+        return (
+            h1[..., None] * v[element]
+            + h2[..., None] * t[element]
+            + h3[..., None] * v[element + 1]
+            + h4[..., None] * t[element + 1]
+        )
+
+
+def _element_matrices(h: float, ei: float, rho_a: float, rho_i: float):
+    stiffness = (ei / h**3) * np.array(
+        [
+            [12, 6 * h, -12, 6 * h],
+            [6 * h, 4 * h**2, -6 * h, 2 * h**2],
+            [-12, -6 * h, 12, -6 * h],
+            [6 * h, 2 * h**2, -6 * h, 4 * h**2],
+        ]
+    )
+    mass = (rho_a * h / 420.0) * np.array(
+        [
+            [156, 22 * h, 54, -13 * h],
+            [22 * h, 4 * h**2, 13 * h, -3 * h**2],
+            [54, 13 * h, 156, -22 * h],
+            [-13 * h, -3 * h**2, -22 * h, 4 * h**2],
+        ]
+    )
+    rotary = (rho_i / (30.0 * h)) * np.array(
+        [
+            [36, 3 * h, -36, 3 * h],
+            [3 * h, 4 * h**2, -3 * h, -(h**2)],
+            [-36, -3 * h, 36, -3 * h],
+            [3 * h, -(h**2), -3 * h, 4 * h**2],
+        ]
+    )
+    return stiffness, mass + rotary
+
+
+def beam_modes(
+    length: float,
+    bending_stiffness: float,
+    mass_per_length: float,
+    ends: Sequence[EndCondition] = ("free", "free"),
+    n_modes: int = 2,
+    theory: Literal["euler_bernoulli", "rayleigh"] = "euler_bernoulli",
+    rotary_inertia_per_length: float = 0.0,
+    x_start: float = 0.0,
+    n_elements: int = 60,
+) -> BeamModes:
+    """Bending modes of a uniform beam (Euler-Bernoulli or Rayleigh).
+
+    Parameters
+    ----------
+    length
+        Beam length L [m].
+    bending_stiffness
+        EI [N m^2].
+    mass_per_length
+        rho A [kg/m].
+    ends
+        End conditions at ``x_start`` and at ``x_start + length``: ``"free"``, ``"pinned"``
+        (no displacement) or ``"clamped"`` (no displacement, no slope).
+    n_modes
+        Number of elastic modes to return (rigid-body modes of free ends are excluded).
+    theory
+        ``"euler_bernoulli"`` (translational inertia only) or ``"rayleigh"`` (adds rotary
+        inertia ``rho I`` of the cross-section).
+    rotary_inertia_per_length
+        rho I [kg m]; used by the Rayleigh theory only.
+    x_start
+        Position of the first end along the body's x axis [m].
+    n_elements
+        Hermite-cubic elements; the frequency error falls as ``h^4`` (60 elements put the
+        first four free-free modes within 1e-5 of the analytic values).
+
+    Returns
+    -------
+    BeamModes
+    """
+    if theory not in BEAM_THEORIES:
+        raise ModelError(f"unknown beam theory '{theory}'; valid: {', '.join(BEAM_THEORIES)}")
+    if len(ends) != 2 or any(end not in END_CONDITIONS for end in ends):
+        raise ModelError(
+            f"beam ends must be two of {', '.join(END_CONDITIONS)}, got {list(ends)!r}"
+        )
+    if not (length > 0 and bending_stiffness > 0 and mass_per_length > 0):
+        raise ModelError("beam length, bending stiffness and mass per length must be positive")
+    rho_i = rotary_inertia_per_length if theory == "rayleigh" else 0.0
+    nodes = np.linspace(0.0, length, n_elements + 1)
+    h = nodes[1]
+    n_global = 2 * len(nodes)
+    stiffness = np.zeros((n_global, n_global))
+    mass = np.zeros((n_global, n_global))
+    k_e, m_e = _element_matrices(h, bending_stiffness, mass_per_length, rho_i)
+    for element in range(n_elements):
+        index = slice(2 * element, 2 * element + 4)
+        stiffness[index, index] += k_e
+        mass[index, index] += m_e
+    fixed: list[int] = []
+    for end, node in zip(ends, (0, len(nodes) - 1), strict=True):
+        if end in ("pinned", "clamped"):
+            fixed.append(2 * node)
+        if end == "clamped":
+            fixed.append(2 * node + 1)
+    free = np.setdiff1d(np.arange(n_global), fixed)
+    eigenvalues, vectors = scipy.linalg.eigh(
+        stiffness[np.ix_(free, free)], mass[np.ix_(free, free)]
+    )
+    scale = bending_stiffness / (mass_per_length * length**4)  # omega^2 of order (lambda L)^4
+    elastic = eigenvalues > 1e-6 * scale
+    eigenvalues, vectors = eigenvalues[elastic][:n_modes], vectors[:, elastic][:, :n_modes]
+    if len(eigenvalues) < n_modes:
+        raise ModelError(f"asked for {n_modes} beam modes, the mesh resolves {len(eigenvalues)}")
+    full = np.zeros((n_global, n_modes))
+    full[free] = vectors
+    values, slopes = full[0::2], full[1::2]
+    peak = values[np.argmax(np.abs(values), axis=0), np.arange(n_modes)]
+    norm = peak.copy()
+    # sign convention: positive value at the first end (or at the largest node if it is 0)
+    first = values[0]
+    norm = np.where(np.abs(first) > 1e-9 * np.abs(peak), np.abs(peak) * np.sign(first), peak)
+    values, slopes, full = values / norm, slopes / norm, full / norm
+    modal_masses = np.einsum("in,ij,jn->n", full, mass, full)
+    return BeamModes(
+        x_start=float(x_start),
+        length=float(length),
+        frequencies_hz=np.sqrt(eigenvalues) / (2 * np.pi),
+        modal_masses=modal_masses,
+        nodes=nodes,
+        node_values=values,
+        node_slopes=slopes,
+    )
+
+
+@dataclass(frozen=True)
+class ShapeTable:
+    """Mode shapes tabulated at nodes along x (e.g. from an FE modal analysis).
+
+    Attributes
+    ----------
+    x
+        Node positions along the body's x axis [m], ascending.
+    values
+        Shape value of each mode at each node [-], shape (n_nodes, n_modes).
+    modes
+        Column names (``mode1``, ``mode2`` ...).
+    """
+
+    x: NDArray[np.float64]
+    values: NDArray[np.float64]
+    modes: tuple[str, ...]
+
+    def shape(self, x: ArrayLike) -> NDArray[np.float64]:
+        """Linear interpolation of every mode at positions ``x`` [m], shape (..., n_modes)."""
+        x = np.asarray(x, dtype=float)
+        if np.any(x < self.x[0] - 1e-3) or np.any(x > self.x[-1] + 1e-3):
+            raise ModelError(
+                f"position x = {np.ravel(x).tolist()} m lies outside the shape table's nodes "
+                f"[{self.x[0]:g}, {self.x[-1]:g}] m (no extrapolation)"
+            )
+        columns = [np.interp(x, self.x, self.values[:, n]) for n in range(self.values.shape[1])]
+        return np.stack(columns, axis=-1)
+
+
+def read_shape_table(path: str | Path) -> ShapeTable:
+    """Read a CSV of mode shapes: a column ``x`` [m] and one column per mode.
+
+    Lines starting with ``#`` are comments (say where the shapes come from there).
+
+    Raises
+    ------
+    ModelError
+        Naming the file, if it is missing, has no ``x`` column or no mode column, or has
+        non-numeric or non-increasing x.
+    """
+    path = Path(path)
+    if not path.is_file():
+        raise ModelError(f"mode-shape table not found: {path}", source=str(path))
+    lines = [line for line in path.read_text(encoding="utf-8").splitlines() if line.strip()]
+    rows = list(csv.reader(line for line in lines if not line.lstrip().startswith("#")))
+    if not rows:
+        raise ModelError("empty mode-shape table", source=str(path))
+    header = [name.strip() for name in rows[0]]
+    if "x" not in header or len(header) < 2:
+        raise ModelError(
+            f"mode-shape table needs a column 'x' (m) and one column per mode; got {header}",
+            source=str(path),
+        )
+    try:
+        data = np.array([[float(cell) for cell in row] for row in rows[1:]])
+    except ValueError as error:
+        raise ModelError(
+            f"non-numeric entry in mode-shape table: {error}", source=str(path)
+        ) from None
+    x_column = header.index("x")
+    modes = tuple(name for i, name in enumerate(header) if i != x_column)
+    x = data[:, x_column]
+    if len(x) < 2 or np.any(np.diff(x) <= 0):
+        raise ModelError("mode-shape table: x must be strictly increasing", source=str(path))
+    values = np.delete(data, x_column, axis=1)
+    return ShapeTable(x=x, values=values, modes=modes)
+
+
+@dataclass(frozen=True)
+class ModalCoordinate:
+    """One mode of a flexible body, as assembly uses it.
+
+    Attributes
+    ----------
+    name
+        ``mode1``, ``mode2`` ... (the DOF is ``body.mode1``).
+    modal_mass
+        m_n [kg].
+    frequency
+        f_n [Hz].
+    damping_ratio
+        zeta_n [-].
+    shape_at
+        Function of a point in the vehicle frame [m] returning the modal displacement
+        vector there [-] (shape (3,)).
+    """
+
+    name: str
+    modal_mass: float
+    frequency: float
+    damping_ratio: float
+    shape_at: Callable[[NDArray[np.float64]], NDArray[np.float64]]
+
+    @property
+    def stiffness(self) -> float:
+        """Modal stiffness ``omega_n^2 m_n`` [N/m]."""
+        return (2 * np.pi * self.frequency) ** 2 * self.modal_mass
+
+    @property
+    def damping(self) -> float:
+        """Modal damping ``2 zeta_n omega_n m_n`` [N s/m]."""
+        return 2 * self.damping_ratio * 2 * np.pi * self.frequency * self.modal_mass

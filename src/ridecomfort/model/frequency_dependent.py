@@ -1,0 +1,483 @@
+"""Frequency-dependent elements: tabulated dynamic stiffness, measured transfer outputs.
+
+``frequency_dependent_mount`` (element kind)
+    A mount or bushing along one direction whose complex dynamic stiffness is tabulated:
+    ``K*(f) = |K*(f)| (cos delta(f) + j sin delta(f))`` with ``delta`` the loss angle (the
+    usual data sheet of a rubber or hydraulic mount, e.g. the BEV seed's engine hydro-mounts)::
+
+        [elements.engine_mount]
+        kind = "frequency_dependent_mount"
+        a = { body = "engine" }
+        b = { body = "body", at = [1.3, 0.0, 0.5] }
+        direction = "z"
+        frequencies = [1.0, 5.0, 10.0, 20.0, 50.0]        # Hz
+        stiffness = ["200 N/mm", "210 N/mm", ...]          # |K*|
+        loss_angle = ["5 deg", "30 deg", ...]              # delta
+        fit = 3                                           # optional: Maxwell branches
+
+    In ``K``, ``C`` (modal analysis, static equilibrium) it stands as its storage stiffness at
+    the lowest tabulated frequency; :func:`frequency_response` uses ``K*(f)`` itself, linearly
+    interpolated in frequency (no extrapolation: frequencies outside the table are refused).
+    The time-domain solvers cannot use a table: :func:`require_time_domain` refuses, unless
+    the element has a rational fit (``fit = n``), which :func:`fitted_state_space` realises.
+
+Rational fit (:func:`fit_maxwell`): a generalised Maxwell model
+
+.. math::
+
+    K(s) = k_0 + \\sum_{i=1}^{n} k_i \\frac{s}{s + a_i}, \\quad k_0, k_i \\ge 0,\\ a_i > 0
+
+(spring ``k_0`` in parallel with ``n`` spring-damper series branches, ``c_i = k_i / a_i``),
+passive by construction. The poles ``-a_i`` are found by vector fitting (Gustavsen &
+Semlyen 1999, "Rational approximation of frequency domain responses by vector fitting",
+IEEE Trans. Power Delivery 14(3)), restricted to real poles; the residues by non-negative
+least squares, which keeps every branch physical.
+
+``[transfer_outputs.NAME]`` (model-file section)
+    An output channel defined as a measured transfer function applied to another channel,
+    e.g. a seat's transmissibility from seat rail to cushion::
+
+        [transfer_outputs.cushion_z_acc]
+        of = "seat_rail.z.acc"
+        frequencies = [...]        # Hz
+        magnitude = [...]          # |T|, -
+        phase = [...]              # deg (or with unit)
+
+    Frequency domain only; the time solvers refuse it (:func:`require_time_domain`).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+import scipy.optimize
+from numpy.typing import ArrayLike, NDArray
+
+from ridecomfort.errors import ModelError, unknown
+from ridecomfort.model.elements import (
+    COMMON_KEYS,
+    ELEMENT_KINDS,
+    DeflectionCoordinate,
+    Element,
+    ModelContext,
+    parse_end,
+)
+from ridecomfort.model.reader import Reader
+from ridecomfort.units import to_si
+
+TRANSFER_KEYS = ("of", "frequencies", "magnitude", "phase", "source", "notes", "description")
+
+
+@dataclass(frozen=True)
+class MaxwellFit:
+    """``K(s) = k0 + sum k_i s / (s + a_i)``: static stiffness k0 [N/m], branch stiffnesses
+    ``k`` [N/m] and corner angular frequencies ``a`` [rad/s]."""
+
+    k0: float
+    k: NDArray[np.float64]
+    a: NDArray[np.float64]
+
+    def __call__(self, f: ArrayLike) -> NDArray[np.complex128]:
+        """Complex dynamic stiffness at frequencies ``f`` [Hz]."""
+        s = 2j * np.pi * np.asarray(f, dtype=float)
+        return self.k0 + (self.k * s[..., None] / (s[..., None] + self.a)).sum(axis=-1)
+
+
+@dataclass(frozen=True)
+class DynamicStiffnessTable:
+    """Tabulated ``K*(f)``: frequencies [Hz], magnitude [N/m], loss angle [rad]."""
+
+    f: NDArray[np.float64]
+    magnitude: NDArray[np.float64]
+    loss_angle: NDArray[np.float64]
+
+    def __call__(self, f: ArrayLike, where: str = "") -> NDArray[np.complex128]:
+        f = np.asarray(f, dtype=float)
+        if np.any(f < self.f[0] * (1 - 1e-9)) or np.any(f > self.f[-1] * (1 + 1e-9)):
+            raise ModelError(
+                f"{where}dynamic stiffness is tabulated from {self.f[0]:g} to {self.f[-1]:g} "
+                f"Hz; asked for {f.min():g}-{f.max():g} Hz (no extrapolation)"
+            )
+        magnitude = np.interp(f, self.f, self.magnitude)
+        angle = np.interp(f, self.f, self.loss_angle)
+        return magnitude * np.exp(1j * angle)
+
+    @property
+    def storage_at_lowest(self) -> float:
+        return float(self.magnitude[0] * np.cos(self.loss_angle[0]))
+
+
+@dataclass(frozen=True)
+class FrequencyDependentElement(Element):
+    """An element whose stiffness is a tabulated function of frequency."""
+
+    table: DynamicStiffnessTable | None = None
+    fit: MaxwellFit | None = None
+
+
+@dataclass(frozen=True)
+class TransferOutput:
+    """An output ``T(f) x of`` with a measured transfer function ``T``."""
+
+    name: str
+    of: str
+    f: NDArray[np.float64]
+    magnitude: NDArray[np.float64]
+    phase: NDArray[np.float64]  # rad
+
+    def __call__(self, f: ArrayLike) -> NDArray[np.complex128]:
+        f = np.asarray(f, dtype=float)
+        if np.any(f < self.f[0] * (1 - 1e-9)) or np.any(f > self.f[-1] * (1 + 1e-9)):
+            raise ModelError(
+                f"transfer output '{self.name}' is measured from {self.f[0]:g} to "
+                f"{self.f[-1]:g} Hz; asked for {f.min():g}-{f.max():g} Hz (no extrapolation)"
+            )
+        return np.interp(f, self.f, self.magnitude) * np.exp(1j * np.interp(f, self.f, self.phase))
+
+
+@dataclass(frozen=True, eq=False)
+class FrequencyDependentTerm:
+    """A frequency-dependent element as the assembled system carries it.
+
+    ``deflection_row``, ``input_row``: ``G`` and ``G_u`` of its deflection; ``reference``:
+    the stiffness it stands as in ``K`` [N/m].
+    """
+
+    name: str
+    deflection_row: NDArray[np.float64]
+    input_row: NDArray[np.float64]
+    table: DynamicStiffnessTable
+    reference: float
+    fit: MaxwellFit | None = None
+
+
+def fit_maxwell(
+    f: ArrayLike, stiffness: ArrayLike, n_branches: int = 3, iterations: int = 10
+) -> MaxwellFit:
+    """Fit a passive generalised Maxwell model to complex dynamic stiffness data.
+
+    Parameters
+    ----------
+    f
+        Frequencies [Hz], positive, ascending.
+    stiffness
+        Complex dynamic stiffness at ``f`` [N/m].
+    n_branches
+        Number of spring-damper branches (real poles).
+    iterations
+        Vector-fitting pole relocations.
+
+    Returns
+    -------
+    MaxwellFit
+        Poles from real-pole vector fitting (Gustavsen & Semlyen 1999), relocated
+        ``iterations`` times from log-spaced starting poles across the band; ``k0, k_i`` by
+        non-negative least squares on real and imaginary parts (relative error weighting).
+    """
+    f = np.asarray(f, dtype=float)
+    data = np.asarray(stiffness, dtype=complex)
+    if f.ndim != 1 or len(f) < n_branches + 2 or np.any(f <= 0) or np.any(np.diff(f) <= 0):
+        raise ModelError(
+            f"rational fit needs at least {n_branches + 2} positive, increasing frequencies"
+        )
+    s = 2j * np.pi * f
+    weight = 1.0 / np.abs(data)
+    poles = -2 * np.pi * np.geomspace(f[0], f[-1], n_branches)
+    for _ in range(iterations):
+        basis = 1.0 / (s[:, None] - poles[None, :])
+        # unknowns: residues of f*sigma (n), constant d, residues of sigma (n)
+        lhs = np.hstack([basis, np.ones((len(s), 1)), -data[:, None] * basis]) * weight[:, None]
+        rhs = data * weight
+        real_lhs = np.vstack([lhs.real, lhs.imag])
+        solution, *_ = np.linalg.lstsq(real_lhs, np.concatenate([rhs.real, rhs.imag]), rcond=None)
+        sigma_residues = solution[n_branches + 1 :]
+        # zeros of sigma(s) = 1 + sum r/(s - p): eigenvalues of diag(p) - 1 r^T
+        new = np.linalg.eigvals(np.diag(poles) - np.outer(np.ones(n_branches), sigma_residues))
+        new = -np.abs(new.real)  # real, stable poles (the Maxwell form has real poles)
+        new = np.clip(new, -2 * np.pi * f[-1] * 100, -2 * np.pi * f[0] / 100)
+        poles = np.sort(new)
+    a = -poles
+    # K(s) = k0 + sum k_i s/(s + a_i): non-negative least squares on stacked re/im parts
+    columns = np.hstack([np.ones((len(s), 1)), s[:, None] / (s[:, None] + a[None, :])])
+    columns = columns * weight[:, None]
+    target = data * weight
+    coefficients, _ = scipy.optimize.nnls(
+        np.vstack([columns.real, columns.imag]), np.concatenate([target.real, target.imag])
+    )
+    return MaxwellFit(k0=float(coefficients[0]), k=coefficients[1:], a=a)
+
+
+def _list(reader: Reader, table: dict, key: str, dimension: str, field_name: str, count=None):
+    values = table.get(key)
+    if not isinstance(values, list) or len(values) < 2 or (count and len(values) != count):
+        expected = f"{count} values" if count else "a list of at least two values"
+        raise reader.error(f"{field_name}.{key}", f"expected {expected} ({dimension})")
+    result = [
+        to_si(value, dimension, source=reader.source, field=f"{field_name}.{key}[{i}]")
+        for i, value in enumerate(values)
+    ]
+    table[key] = result
+    return np.array(result)
+
+
+def parse_frequency_dependent_mount(
+    reader: Reader, name: str, table: dict, path: tuple, context: ModelContext
+) -> Element:
+    field_name = f"elements.{name}"
+    reader.check_keys(
+        table,
+        field_name,
+        COMMON_KEYS + ("a", "b", "direction", "frequencies", "stiffness", "loss_angle", "fit"),
+        required=("direction", "frequencies", "stiffness", "loss_angle"),
+    )
+    a = parse_end(reader, table, "a", element=name, path=path, context=context)
+    b = parse_end(reader, table, "b", element=name, path=path, context=context)
+    direction = reader.direction(table["direction"], f"{field_name}.direction")
+    f = _list(reader, table, "frequencies", "frequency", field_name)
+    if np.any(f <= 0) or np.any(np.diff(f) <= 0):
+        raise reader.error(f"{field_name}.frequencies", "must be positive and increasing (Hz)")
+    magnitude = _list(reader, table, "stiffness", "stiffness", field_name, len(f))
+    angle = _list(reader, table, "loss_angle", "angle", field_name, len(f))
+    if np.any(magnitude <= 0):
+        raise reader.error(f"{field_name}.stiffness", "dynamic stiffness must be positive (N/m)")
+    if np.any(angle < 0) or np.any(angle >= np.pi / 2):
+        raise reader.error(
+            f"{field_name}.loss_angle", "loss angle must be in [0, 90) deg (a passive mount)"
+        )
+    curve = DynamicStiffnessTable(f, magnitude, angle)
+    fit = None
+    if "fit" in table:
+        order = table["fit"]
+        if not isinstance(order, int) or isinstance(order, bool) or not 1 <= order <= 8:
+            raise reader.error(f"{field_name}.fit", "expected the number of branches, 1 to 8")
+        fit = fit_maxwell(f, curve(f), order)
+    reference = curve.storage_at_lowest
+    coordinate = DeflectionCoordinate("", a, b, direction, reference, 0.0)
+    return FrequencyDependentElement(
+        name, "frequency_dependent_mount", (coordinate,), table=curve, fit=fit
+    )
+
+
+ELEMENT_KINDS["frequency_dependent_mount"] = parse_frequency_dependent_mount
+
+
+def collect(reader: Reader, document: Mapping, elements: Mapping[str, Element]):
+    """The model's frequency-dependent elements and ``[transfer_outputs]``."""
+    dependent = {
+        name: element
+        for name, element in elements.items()
+        if isinstance(element, FrequencyDependentElement)
+    }
+    transfers = {}
+    raw = reader.table(document.get("transfer_outputs", {}), "transfer_outputs")
+    for name, table in raw.items():
+        field_name = f"transfer_outputs.{name}"
+        table = reader.table(table, field_name)
+        reader.check_keys(table, field_name, TRANSFER_KEYS, required=("of",))
+        of = reader.string(table, "of", field_name)
+        f = _list(reader, table, "frequencies", "frequency", field_name)
+        magnitude = _list(reader, table, "magnitude", "dimensionless", field_name, len(f))
+        phase = _list(reader, table, "phase", "angle", field_name, len(f))
+        if np.any(np.diff(f) <= 0):
+            raise reader.error(f"{field_name}.frequencies", "must be increasing (Hz)")
+        transfers[name] = TransferOutput(name, of, f, magnitude, phase)
+    return dependent, transfers
+
+
+def require_time_domain(system) -> None:
+    """Refuse a system the time solvers cannot integrate exactly.
+
+    Raises
+    ------
+    ModelError
+        If it has a tabulated frequency-dependent element without a rational fit, or a
+        transfer output (defined in the frequency domain only).
+    """
+    unfitted = [term.name for term in system.frequency_dependent if term.fit is None]
+    if unfitted:
+        raise ModelError(
+            "frequency-dependent element(s) "
+            + ", ".join(unfitted)
+            + " have only a table of dynamic stiffness, which a time solver cannot use; add "
+            "'fit = 3' (a passive Maxwell fit by vector fitting) to the element, or use the "
+            "frequency-domain solvers",
+            source=system.name,
+        )
+    if system.transfer_outputs:
+        raise ModelError(
+            "transfer output(s) "
+            + ", ".join(system.transfer_outputs)
+            + " are measured transfer functions (frequency domain only); the time solvers "
+            "cannot produce them",
+            source=system.name,
+        )
+
+
+def frequency_response(
+    system,
+    f: ArrayLike,
+    inputs: Sequence[str] | None = None,
+    outputs: Sequence[str] | None = None,
+):
+    """Frequency response including frequency-dependent elements and transfer outputs.
+
+    Direct solution of ``(K + dK(f) - w^2 M + j w C) q = (B_d + dB_d(f) + j w B_v) u`` where
+    ``dK(f) = sum (K*(f) - k_ref) G^T G`` over the tabulated elements; transfer outputs are
+    ``T(f)`` times the response of their ``of`` channel. Same arguments and result as
+    :func:`ridecomfort.solve.frequency.frequency_response` (``.H`` per unit input
+    displacement).
+    """
+    from ridecomfort.solve.frequency import FrequencyResponse
+
+    grid = np.asarray(f, dtype=float)
+    transfer = system.transfer_outputs
+    requested = list(system.outputs) if outputs is None else list(outputs)
+    for name in requested:
+        if name not in system.outputs and name not in transfer:
+            raise ModelError(
+                unknown("output", name, list(system.outputs) + list(transfer)), source=system.name
+            )
+    base = [transfer[n].of if n in transfer else n for n in requested]
+    out = system.output_indices(base)
+    inp = system.input_indices(inputs)
+    omega = 2 * np.pi * grid
+    result = np.empty((len(grid), len(out), len(inp)), dtype=complex)
+    extra = [
+        (term, term.table(grid, f"element '{term.name}': ")) for term in system.frequency_dependent
+    ]
+    y_d, y_v, y_a = (
+        system.output_displacement[out],
+        system.output_velocity[out],
+        system.output_acceleration[out],
+    )
+    d_d, d_v = (
+        system.feedthrough_displacement[np.ix_(out, inp)],
+        system.feedthrough_velocity[np.ix_(out, inp)],
+    )
+    for index, w in enumerate(omega):
+        dynamic = system.K - w**2 * system.M + 1j * w * system.C
+        forcing = system.input_stiffness[:, inp] + 1j * w * system.input_damping[:, inp]
+        feed = d_d + 1j * w * d_v
+        for term, values in extra:
+            delta = values[index] - term.reference
+            dynamic = dynamic + delta * np.outer(term.deflection_row, term.deflection_row)
+            forcing = forcing - delta * np.outer(term.deflection_row, term.input_row[inp])
+        q = np.linalg.solve(dynamic, forcing)
+        result[index] = (y_d + 1j * w * y_v - w**2 * y_a) @ q + feed
+    for column, name in enumerate(requested):
+        if name in transfer:
+            result[:, column, :] *= transfer[name](grid)[:, None]
+    # element force rows of tabulated elements: use K*(f) instead of k_ref
+    for column, name in enumerate(requested):
+        for term, values in extra:
+            if name == f"{term.name}.force":
+                deflection = system.output_indices([f"{term.name}.deflection"])[0]
+                row = system.output_displacement[deflection]
+                feed_row = system.feedthrough_displacement[deflection, inp]
+                for index, w in enumerate(omega):
+                    dynamic = system.K - w**2 * system.M + 1j * w * system.C
+                    forcing = system.input_stiffness[:, inp] + 1j * w * system.input_damping[:, inp]
+                    for other, other_values in extra:
+                        delta = other_values[index] - other.reference
+                        g = other.deflection_row
+                        dynamic = dynamic + delta * np.outer(g, g)
+                        forcing = forcing - delta * np.outer(g, other.input_row[inp])
+                    q = np.linalg.solve(dynamic, forcing)
+                    result[index, column] = values[index] * (row @ q + feed_row)
+    return FrequencyResponse(
+        f=grid, H=result, outputs=tuple(requested), inputs=tuple(system.inputs[i] for i in inp)
+    )
+
+
+@dataclass(frozen=True)
+class FittedStateSpace:
+    """First-order form with the Maxwell branch forces as extra states.
+
+    ``x = [q, q', F_branch]``, ``w = [u, u']``; ``x' = A x + B w``, ``y = C x + D w``.
+    """
+
+    A: NDArray[np.float64]
+    B: NDArray[np.float64]
+    C: NDArray[np.float64]
+    D: NDArray[np.float64]
+    states: tuple[str, ...]
+    inputs: tuple[str, ...]
+    outputs: tuple[str, ...]
+    notes: list[str] = field(default_factory=list)
+
+
+def fitted_state_space(system) -> FittedStateSpace:
+    """State-space realisation of a system whose frequency-dependent elements are fitted.
+
+    Each Maxwell branch ``i`` of an element with deflection ``delta = G q + G_u u`` adds the
+    state ``F_i`` with ``F_i' = k_i delta' - a_i F_i``; the element's force on the DOFs is
+    ``-G^T (k0 delta + sum F_i)`` (its reference stiffness in ``K`` is replaced by ``k0``).
+
+    Raises
+    ------
+    ModelError
+        Through :func:`require_time_domain` if an element has no fit.
+    """
+    require_time_domain(system)
+    n = system.n_dofs
+    n_in = len(system.inputs)
+    stiffness = system.K.copy()
+    input_stiffness = system.input_stiffness.copy()
+    branches = []  # (term, k_i, a_i)
+    for term in system.frequency_dependent:
+        g, g_u = term.deflection_row, term.input_row
+        change = term.fit.k0 - term.reference
+        stiffness += change * np.outer(g, g)
+        input_stiffness -= change * np.outer(g, g_u)
+        branches.extend((term, k, a) for k, a in zip(term.fit.k, term.fit.a, strict=True))
+    m_branch = len(branches)
+    m_inv = system.mass_inverse
+    size = 2 * n + m_branch
+    a_matrix = np.zeros((size, size))
+    b_matrix = np.zeros((size, 2 * n_in))
+    a_matrix[:n, n : 2 * n] = np.eye(n)
+    a_matrix[n : 2 * n, :n] = -m_inv @ stiffness
+    a_matrix[n : 2 * n, n : 2 * n] = -m_inv @ system.C
+    b_matrix[n : 2 * n] = m_inv @ np.hstack([input_stiffness, system.input_damping])
+    for index, (term, k, a) in enumerate(branches):
+        state = 2 * n + index
+        a_matrix[n : 2 * n, state] = -m_inv @ term.deflection_row
+        a_matrix[state, n : 2 * n] = k * term.deflection_row
+        a_matrix[state, state] = -a
+        b_matrix[state, n_in:] = k * term.input_row
+    y_a = system.output_acceleration
+    c_matrix = (
+        np.hstack(
+            [
+                system.output_displacement,
+                system.output_velocity,
+                np.zeros((len(system.outputs), m_branch)),
+            ]
+        )
+        + y_a @ a_matrix[n : 2 * n]
+    )
+    d_matrix = (
+        np.hstack([system.feedthrough_displacement, system.feedthrough_velocity])
+        + y_a @ b_matrix[n : 2 * n]
+    )
+    states = (
+        tuple(system.dofs)
+        + tuple(f"{d}.vel" for d in system.dofs)
+        + tuple(f"{term.name}.branch{i + 1}" for i, (term, _, _) in enumerate(branches))
+    )
+    inputs = tuple(system.inputs) + tuple(f"{name}.vel" for name in system.inputs)
+    return FittedStateSpace(
+        a_matrix,
+        b_matrix,
+        c_matrix,
+        d_matrix,
+        states,
+        inputs,
+        tuple(system.outputs),
+        [
+            "element .force outputs of fitted elements carry k_ref*delta only (branch forces "
+            "are states)"
+        ],
+    )
