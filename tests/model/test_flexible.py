@@ -1,0 +1,102 @@
+"""Flexible bodies: beam modes against Euler-Bernoulli theory, rigid vs flexible variants."""
+
+import numpy as np
+import pytest
+
+import ridecomfort as rc
+from ridecomfort.model.flexible import beam_modes
+
+# analytic roots lambda_n L (Blevins 1979, Table 8-1), typed from the table, not from the code
+ROOTS = {
+    ("free", "free"): [4.7300, 7.8532, 10.9956, 14.1372],
+    ("pinned", "pinned"): [np.pi, 2 * np.pi, 3 * np.pi, 4 * np.pi],
+    ("clamped", "free"): [1.8751, 4.6941, 7.8548, 10.9955],
+    ("clamped", "clamped"): [4.7300, 7.8532, 10.9956, 14.1372],
+}
+LENGTH, EI, RHO_A = 9.0, 2.0e7, 390.0
+
+
+@pytest.mark.parametrize("ends", list(ROOTS))
+def test_uniform_beam_frequencies_after_euler_bernoulli_roots(ends):
+    modes = beam_modes(LENGTH, EI, RHO_A, ends, n_modes=4)
+    analytic = np.array(ROOTS[ends]) ** 2 / LENGTH**2 * np.sqrt(EI / RHO_A) / (2 * np.pi)
+    # roots are given to 5 significant digits: relative 2e-5 covers their rounding
+    np.testing.assert_allclose(modes.frequencies_hz, analytic, rtol=2e-5)
+
+
+def test_free_free_modal_mass_is_a_quarter_of_the_beam_mass():
+    """Classical free-free shape cosh+cos-sigma(sinh+sin) has end value 2 and mean square 1."""
+    modes = beam_modes(LENGTH, EI, RHO_A, ("free", "free"), n_modes=3)
+    np.testing.assert_allclose(modes.modal_masses, RHO_A * LENGTH / 4, rtol=1e-5)
+    np.testing.assert_allclose(np.abs(modes.shape([0.0, LENGTH])), 1.0, atol=1e-9)
+
+
+def test_rayleigh_beam_pinned_pinned_after_closed_form():
+    """Rayleigh beam, simply supported: w^2 = EI k^4 / (rho A (1 + r^2 k^2)), k = n pi / L."""
+    rho_i = 40.0  # kg m: a deep section, so rotary inertia matters
+    modes = beam_modes(LENGTH, EI, RHO_A, ("pinned", "pinned"), 3, "rayleigh", rho_i)
+    k = np.arange(1, 4) * np.pi / LENGTH
+    analytic = np.sqrt(EI * k**4 / (RHO_A * (1 + rho_i / RHO_A * k**2))) / (2 * np.pi)
+    np.testing.assert_allclose(modes.frequencies_hz, analytic, rtol=1e-5)
+    euler = beam_modes(LENGTH, EI, RHO_A, ("pinned", "pinned"), 3)
+    assert np.all(modes.frequencies_hz < euler.frequencies_hz)
+
+
+def test_rigid_and_flexible_truck_differ_only_through_the_modes():
+    model = rc.load_model("truck_3axle_24dof")
+    flexible = model.assemble()
+    rigid = model.with_parameters({"chassis.flexible.modes_used": 0}).assemble()
+    assert [d for d in flexible.dofs if "mode" in d] == ["chassis.mode1", "chassis.mode2"]
+    keep = [flexible.dofs.index(d) for d in rigid.dofs]
+    for name in ("M", "C", "K"):
+        np.testing.assert_array_equal(
+            getattr(flexible, name)[np.ix_(keep, keep)], getattr(rigid, name)
+        )
+    for name in ("input_stiffness", "input_damping"):
+        np.testing.assert_array_equal(getattr(flexible, name)[keep], getattr(rigid, name))
+    modal = [flexible.dofs.index(d) for d in ("chassis.mode1", "chassis.mode2")]
+    # modes uncoupled from rigid motion in M (mean-axis assumption, model/flexible.py)
+    assert np.count_nonzero(flexible.M[np.ix_(modal, keep)]) == 0
+    # modal mass of a uniform free-free beam of the chassis mass: m L / 4 / L = 3500 / 4 kg
+    np.testing.assert_allclose(np.diag(flexible.M)[modal], 3500.0 / 4, rtol=1e-5)
+    # seed section 2.3: 28.71 and 35.45 Hz; mounts and suspensions only add stiffness
+    assert np.all(np.diag(flexible.K)[modal] >= (2 * np.pi * np.array([28.71, 35.45])) ** 2 * 875)
+
+
+def test_bad_modes_used_names_field_and_range():
+    model = rc.load_model("truck_3axle_24dof")
+    with pytest.raises(rc.ModelError, match="modes_used.*0 \\(rigid\\) to 2"):
+        model.with_parameters({"chassis.flexible.modes_used": 3})
+
+
+def test_shape_table_csv_is_interpolated_to_attachments(tmp_path):
+    table = tmp_path / "shapes.csv"
+    table.write_text("# test shapes\nx,mode1\n-1.0,1.0\n1.0,-1.0\n")
+    document = {
+        "bodies": {
+            "beam": {
+                "mass": 100.0,
+                "dofs": ["z"],
+                "flexible": {
+                    "table": "shapes.csv",
+                    "modes": [{"frequency": 10.0, "modal_mass": 25.0, "damping_ratio": 0.0}],
+                },
+            }
+        },
+        "inputs": {"road": {"position": [0.5, 0.0, 0.0]}},
+        "elements": {
+            "spring": {
+                "kind": "spring_damper",
+                "a": {"body": "beam", "at": [0.5, 0.0, 0.0]},
+                "b": {"input": "road"},
+                "direction": "z",
+                "k": 1000.0,
+            }
+        },
+    }
+    system = rc.Model(document, str(tmp_path / "m.toml")).assemble()
+    # deflection row at x = 0.5: rigid z 1, mode1 interpolated -0.5
+    row = system.output_displacement[system.outputs.index("spring.deflection")]
+    np.testing.assert_allclose(row, [1.0, -0.5])
+    # modal stiffness (2 pi 10)^2 x 25 plus the spring's 1000 x 0.25
+    np.testing.assert_allclose(system.K[1, 1], (2 * np.pi * 10) ** 2 * 25 + 250.0)
