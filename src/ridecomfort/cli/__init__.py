@@ -13,7 +13,7 @@ import sys
 from ridecomfort.errors import ModelError
 
 #: sub-command modules, in the order ``ridecomfort --help`` lists them
-COMMANDS = ("models", "modes", "frf", "comfort", "simulate", "rate", "road")
+COMMANDS = ("models", "modes", "frf", "comfort", "simulate", "rate", "road", "describe")
 
 
 def build_parser() -> argparse.ArgumentParser:
