@@ -262,3 +262,74 @@ def test_too_coarse_a_step_is_refused():
     system = Model(document).assemble()
     with pytest.raises(rc.ModelError, match="fewer than 10 steps per period"):
         rc.simulate(system, bump_signals(fs=200.0))
+
+
+def test_compiled_and_python_engines_agree():
+    """The numba loop and the numpy loop are the same algorithm: equal to rounding."""
+    pytest.importorskip("numba")
+    from ridecomfort.solve.time_nonlinear import nonlinear_time_response
+
+    system = sdof(
+        {
+            "friction": {
+                "kind": "friction_damper",
+                "a": {"body": "mass"},
+                "b": {"input": "road"},
+                "direction": "z",
+                "friction": 40.0,
+            },
+            "stop": {
+                "kind": "bump_stop",
+                "a": {"body": "mass"},
+                "b": {"input": "road"},
+                "direction": "z",
+                "clearance": 0.01,
+                "stop_stiffness": 5e5,
+            },
+            "damper": {
+                "kind": "table_damper",
+                "a": {"body": "mass"},
+                "b": {"input": "road"},
+                "direction": "z",
+                "velocity": [-1.0, 0.0, 0.5, 1.0],
+                "force": [-80.0, 0.0, 120.0, 300.0],
+            },
+        }
+    ).assemble()
+    signals = bump_signals(height=0.08, length=0.12, fs=2000.0)
+    arguments = (
+        system,
+        signals.t,
+        signals.displacement,
+        signals.velocity,
+        ["mass.z.acc", "stop.force", "damper.force"],
+    )
+    compiled = nonlinear_time_response(*arguments, engine="numba")
+    plain = nonlinear_time_response(*arguments, engine="python")
+    scale = np.abs(plain).max(axis=1, keepdims=True)
+    np.testing.assert_allclose(compiled / scale, plain / scale, atol=1e-9)
+
+
+def test_law_slopes_are_the_derivatives_of_the_forces():
+    """Newton needs exact tangents: compare with central differences away from kinks."""
+    from ridecomfort.model.nonlinear import BumpStopLaw, FrictionLaw, LiftOffLaw, TableLaw
+
+    laws = [
+        TableLaw(np.array([-1.0, 0.0, 1.0]), np.array([-50.0, 0.0, 300.0]), 1.5),
+        FrictionLaw(40.0, 1e-3),
+        BumpStopLaw(0.01, 1e5, 200.0, "both"),
+        LiftOffLaw(2e5, 100.0),
+    ]
+    points = [(0.003, 0.4), (-0.02, -0.0004), (0.015, 0.2), (0.02, 0.1)]
+    for law, (delta, rate) in zip(laws, points, strict=True):
+        static = -0.01
+        _, k_tangent, c_tangent = law.scalar(delta, rate, static)
+        step = 1e-7
+        dk = (
+            law.scalar(delta + step, rate, static)[0] - law.scalar(delta - step, rate, static)[0]
+        ) / (2 * step)
+        dc = (
+            law.scalar(delta, rate + step, static)[0] - law.scalar(delta, rate - step, static)[0]
+        ) / (2 * step)
+        assert k_tangent == pytest.approx(dk, rel=1e-6, abs=1e-6)
+        assert c_tangent == pytest.approx(dc, rel=1e-6, abs=1e-6)

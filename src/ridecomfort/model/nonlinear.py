@@ -29,6 +29,7 @@ Kinds (registered into :data:`ridecomfort.model.elements.ELEMENT_KINDS`):
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping
 from dataclasses import dataclass
 
@@ -51,42 +52,104 @@ from ridecomfort.units import to_si
 Array = NDArray[np.float64]
 
 
+# Law codes and the one implementation of each force law. ``law_force`` uses only floats,
+# 1-D arrays and plain control flow so that the time solver can compile it with numba
+# (solve/_newmark_kernel.py) while the classes below call the very same Python function.
+TABLE, FRICTION, BUMP_STOP, LIFT_OFF = 0, 1, 2, 3
+SIDE_CODES = {"both": 0, "compression": 1, "extension": 2}
+_EMPTY = np.zeros(0)
+
+
+def law_force(code, p0, p1, p2, p3, table_velocity, table_force, delta, rate, static):
+    """Force of a law and its slopes: ``(F, dF/d delta, dF/d rate)``, plain floats.
+
+    Parameters by code: TABLE ``p0`` = scale; FRICTION ``p0`` = friction force [N], ``p1`` =
+    regularisation velocity [m/s]; BUMP_STOP ``p0`` = clearance [m], ``p1`` = stop
+    stiffness [N/m], ``p2`` = stop damping [N s/m], ``p3`` = side code (0 both,
+    1 compression, 2 extension); LIFT_OFF ``p0`` = k [N/m], ``p1`` = c [N s/m].
+    ``static`` is the coordinate's static deflection [m] (used by LIFT_OFF).
+    """
+    if code == TABLE:
+        last = table_velocity.shape[0] - 2
+        index = 0
+        while index < last and rate > table_velocity[index + 1]:
+            index += 1
+        v0, v1 = table_velocity[index], table_velocity[index + 1]
+        f0, f1 = table_force[index], table_force[index + 1]
+        slope = (f1 - f0) / (v1 - v0)
+        return p0 * (f0 + slope * (rate - v0)), 0.0, p0 * slope
+    if code == FRICTION:
+        tanh = math.tanh(rate / p1)
+        return p0 * tanh, 0.0, p0 * (1.0 - tanh * tanh) / p1
+    if code == BUMP_STOP:
+        if p3 != 1 and delta > p0:
+            return p1 * (delta - p0) + p2 * rate, p1, p2
+        if p3 != 2 and delta < -p0:
+            return p1 * (delta + p0) + p2 * rate, p1, p2
+        return 0.0, 0.0, 0.0
+    # LIFT_OFF: cancel the linear force k delta + c rate when the total would pull
+    linear = p0 * delta + p1 * rate
+    if linear + p0 * static > 0.0:
+        return -linear - p0 * static, -p0, -p1
+    return 0.0, 0.0, 0.0
+
+
+class _Law:
+    """Shared behaviour: ``scalar`` and vectorised ``force`` both call :func:`law_force`."""
+
+    code: int
+
+    def encoded(self) -> tuple[int, tuple[float, float, float, float], Array, Array]:
+        """``(code, (p0, p1, p2, p3), table_velocity, table_force)`` for the kernels."""
+        raise NotImplementedError  # pragma: no cover
+
+    def scalar(self, deflection: float, velocity: float, static_deflection: float = 0.0):
+        code, parameters, table_velocity, table_force = self.encoded()
+        return law_force(
+            code,
+            *parameters,
+            table_velocity,
+            table_force,
+            float(deflection),
+            float(velocity),
+            float(static_deflection),
+        )
+
+    def force(self, deflection, velocity, static_deflection=0.0):
+        """Vectorised over deflections: arrays of force and slopes."""
+        delta = np.atleast_1d(np.asarray(deflection, dtype=float))
+        rate = np.broadcast_to(np.asarray(velocity, dtype=float), delta.shape)
+        values = np.array(
+            [self.scalar(d, r, static_deflection) for d, r in zip(delta, rate, strict=True)]
+        ).reshape(-1, 3)
+        return values[:, 0], values[:, 1], values[:, 2]
+
+
 @dataclass(frozen=True, eq=False)
-class TableLaw:
-    """Force from a table of deflection rate [m/s] -> force [N]."""
+class TableLaw(_Law):
+    """Force from a table of deflection rate [m/s] -> force [N], linear between points and
+    extrapolated with the end slopes."""
 
     velocity: Array
     table_force: Array
     scale: float = 1.0
 
-    def force_and_slopes(self, velocity: Array) -> tuple[Array, Array]:
-        v = np.asarray(velocity, dtype=float)
-        index = np.clip(np.searchsorted(self.velocity, v) - 1, 0, len(self.velocity) - 2)
-        v0, v1 = self.velocity[index], self.velocity[index + 1]
-        f0, f1 = self.table_force[index], self.table_force[index + 1]
-        slope = (f1 - f0) / (v1 - v0)
-        return self.scale * (f0 + slope * (v - v0)), self.scale * slope
-
-    def force(self, deflection, velocity, static_deflection=0.0):
-        force, slope = self.force_and_slopes(velocity)
-        return force, np.zeros_like(force), slope
+    def encoded(self):
+        return TABLE, (self.scale, 0.0, 0.0, 0.0), self.velocity, self.table_force
 
     def describe(self) -> str:
         return f"force-velocity table ({len(self.velocity)} points, scale {self.scale:g})"
 
 
 @dataclass(frozen=True, eq=False)
-class FrictionLaw:
+class FrictionLaw(_Law):
     """Regularised Coulomb friction ``F = friction tanh(v / v_reg)``."""
 
     friction: float
     regularisation_velocity: float
 
-    def force(self, deflection, velocity, static_deflection=0.0):
-        ratio = np.asarray(velocity, dtype=float) / self.regularisation_velocity
-        tanh = np.tanh(ratio)
-        slope = self.friction * (1.0 - tanh**2) / self.regularisation_velocity
-        return self.friction * tanh, np.zeros_like(tanh), slope
+    def encoded(self):
+        return FRICTION, (self.friction, self.regularisation_velocity, 0.0, 0.0), _EMPTY, _EMPTY
 
     def describe(self) -> str:
         return (
@@ -96,7 +159,7 @@ class FrictionLaw:
 
 
 @dataclass(frozen=True, eq=False)
-class BumpStopLaw:
+class BumpStopLaw(_Law):
     """Contact force beyond a clearance, on one or both sides."""
 
     clearance: float
@@ -104,27 +167,9 @@ class BumpStopLaw:
     damping: float
     side: str
 
-    def force(self, deflection, velocity, static_deflection=0.0):
-        delta = np.asarray(deflection, dtype=float)
-        rate = np.asarray(velocity, dtype=float)
-        force = np.zeros_like(delta)
-        k_tangent = np.zeros_like(delta)
-        c_tangent = np.zeros_like(delta)
-        if self.side in ("both", "extension"):
-            contact = delta > self.clearance
-            force = np.where(
-                contact, self.stiffness * (delta - self.clearance) + self.damping * rate, force
-            )
-            k_tangent = np.where(contact, self.stiffness, k_tangent)
-            c_tangent = np.where(contact, self.damping, c_tangent)
-        if self.side in ("both", "compression"):
-            contact = delta < -self.clearance
-            force = np.where(
-                contact, self.stiffness * (delta + self.clearance) + self.damping * rate, force
-            )
-            k_tangent = np.where(contact, self.stiffness, k_tangent)
-            c_tangent = np.where(contact, self.damping, c_tangent)
-        return force, k_tangent, c_tangent
+    def encoded(self):
+        side = float(SIDE_CODES[self.side])
+        return BUMP_STOP, (self.clearance, self.stiffness, self.damping, side), _EMPTY, _EMPTY
 
     def describe(self) -> str:
         return (
@@ -133,7 +178,7 @@ class BumpStopLaw:
 
 
 @dataclass(frozen=True, eq=False)
-class LiftOffLaw:
+class LiftOffLaw(_Law):
     """Cancels the linear tyre force when the total force would be tensile.
 
     The element's linear force is ``k delta + c delta'`` about the static equilibrium,
@@ -145,19 +190,8 @@ class LiftOffLaw:
     stiffness: float
     damping: float
 
-    def force(self, deflection, velocity, static_deflection=0.0):
-        delta = np.asarray(deflection, dtype=float)
-        rate = np.asarray(velocity, dtype=float)
-        total = self.stiffness * (static_deflection + delta) + self.damping * rate
-        lifted = total > 0.0
-        force = np.where(
-            lifted,
-            -(self.stiffness * delta + self.damping * rate) - self.stiffness * static_deflection,
-            0.0,
-        )
-        k_tangent = np.where(lifted, -self.stiffness, 0.0)
-        c_tangent = np.where(lifted, -self.damping, 0.0)
-        return force, k_tangent, c_tangent
+    def encoded(self):
+        return LIFT_OFF, (self.stiffness, self.damping, 0.0, 0.0), _EMPTY, _EMPTY
 
     def describe(self) -> str:
         return "tyre lift-off (no tensile contact force)"
@@ -226,7 +260,7 @@ def parse_table_damper(reader, name, table, path, context: ModelContext) -> Elem
         minimum=0.0,
     )
     law = TableLaw(velocity, force, scale)
-    at_rest, _ = law.force_and_slopes(np.zeros(1))
+    at_rest = law.scalar(0.0, 0.0)
     if abs(at_rest[0]) > 1e-6 * max(1.0, np.abs(force).max() * scale):
         raise reader.error(
             f"{field_name}.force",

@@ -62,6 +62,7 @@ def nonlinear_time_response(
     alpha: float = -0.05,
     tolerance: float = 1e-10,
     max_iterations: int = 30,
+    engine: Literal["auto", "numba", "python"] = "auto",
 ) -> NDArray[np.float64]:
     """Outputs (n_outputs, n_t) of a model with nonlinear elements, from rest.
 
@@ -79,6 +80,9 @@ def nonlinear_time_response(
         See the module notes; `alpha` in [-1/3, 0] is used by ``"hht"`` only.
     tolerance, max_iterations
         Newton convergence test (relative) and iteration limit per step.
+    engine
+        ``"numba"``: the compiled loop (needs numba, ``pip install ridecomfort[fast]``);
+        ``"python"``: the same algorithm in numpy; ``"auto"``: numba when installed.
     """
     if scheme not in SCHEMES:
         raise ModelError(unknown("integration scheme", str(scheme), SCHEMES), field="scheme")
@@ -101,57 +105,107 @@ def nonlinear_time_response(
     law_input_deflection = input_rows @ displacement  # (n_laws, n_t)
     law_input_rate = input_rows @ velocity
 
+    n_laws = len(laws)
+    scalar_laws = [law.scalar for law in laws]
+    static_list = static.tolist()
+    velocity_factor = gamma / (beta * dt)
+    # the linear part of the Newton matrix is the same at every step
+    linear_jacobian = mass / (beta * dt * dt) + (1.0 + alpha) * (
+        velocity_factor * damping + stiffness
+    )
+    linear_inverse = np.linalg.inv(linear_jacobian)
+
     def law_forces(q, v, step):
-        """Generalised law forces, and their tangent stiffness and damping matrices."""
-        if not laws:
-            zero = np.zeros((n, n))
-            return np.zeros(n), zero, zero, np.zeros(0)
-        delta = rows @ q + law_input_deflection[:, step]
-        rate = rows @ v + law_input_rate[:, step]
-        forces = np.empty(len(laws))
-        k_tangent = np.empty(len(laws))
-        c_tangent = np.empty(len(laws))
-        for j, law in enumerate(laws):
-            value, k_j, c_j = law.force(delta[j : j + 1], rate[j : j + 1], static[j])
-            forces[j], k_tangent[j], c_tangent[j] = value[0], k_j[0], c_j[0]
-        return (
-            rows.T @ forces,
-            rows.T @ (k_tangent[:, None] * rows),
-            rows.T @ (c_tangent[:, None] * rows),
-            forces,
-        )
+        """Law forces (n_laws,) and the tangent weights k_t + gamma/(beta dt) c_t."""
+        delta = (rows @ q + law_input_deflection[:, step]).tolist()
+        rate = (rows @ v + law_input_rate[:, step]).tolist()
+        forces = np.empty(n_laws)
+        weights = np.empty(n_laws)
+        for j in range(n_laws):
+            value, k_j, c_j = scalar_laws[j](delta[j], rate[j], static_list[j])
+            forces[j] = value
+            weights[j] = k_j + velocity_factor * c_j
+        return forces, weights
 
     q = np.zeros((n, n_steps))
     v = np.zeros((n, n_steps))
     a = np.zeros((n, n_steps))
-    law_history = np.zeros((len(laws), n_steps))
+    law_history = np.zeros((n_laws, n_steps))
     force_scale = max(np.abs(external).max(), 1.0)
+    # displacement scale: static response to the largest input force, for the relative test
     q_scale = max(
-        np.abs(
-            np.linalg.lstsq(stiffness + np.eye(n) * 1e-12, external[:, -1:] + 1.0, rcond=None)[0]
-        ).max(),
-        1e-12,
+        float(
+            np.abs(np.linalg.lstsq(stiffness, np.abs(external).max(axis=1), rcond=None)[0]).max()
+        ),
+        1e-9,
     )
+    rows_t = rows.T
+    from ridecomfort.solve import _newmark_kernel
+
+    if engine not in ("auto", "numba", "python"):
+        raise ModelError(unknown("engine", str(engine), ("auto", "numba", "python")))
+    if engine == "numba" and not _newmark_kernel.available():
+        raise ModelError("engine='numba' needs numba: pip install 'ridecomfort[fast]'")
+    use_numba = engine == "numba" or (engine == "auto" and _newmark_kernel.available())
+    if use_numba:
+        loop = _newmark_kernel.compiled_loop()
+        with threadpool_limits(1):
+            q, v, a, law_history, failed = loop(
+                np.ascontiguousarray(mass),
+                np.ascontiguousarray(damping),
+                np.ascontiguousarray(stiffness),
+                np.ascontiguousarray(rows),
+                *_newmark_kernel.encode_laws(laws),
+                np.ascontiguousarray(static, dtype=float),
+                np.ascontiguousarray(law_input_deflection),
+                np.ascontiguousarray(law_input_rate),
+                np.ascontiguousarray(external),
+                dt,
+                alpha,
+                beta,
+                gamma,
+                tolerance,
+                q_scale,
+                force_scale,
+                max_iterations,
+            )
+        if failed >= 0:
+            raise ModelError(
+                f"Newton iterations did not converge at t = {t[failed]:.6g} s "
+                f"({max_iterations} iterations, {scheme}); use a smaller time step "
+                "(higher fs) or, for friction, a larger regularisation_velocity"
+            )
+        return _outputs(system, outputs, q, v, a, displacement, velocity, law_history)
     with threadpool_limits(1):
-        internal_0, _, _, law_history[:, 0] = law_forces(q[:, 0], v[:, 0], 0)
-        a[:, 0] = np.linalg.solve(mass, external[:, 0] - internal_0)
-        previous_balance = damping @ v[:, 0] + stiffness @ q[:, 0] + internal_0 - external[:, 0]
+        forces, _ = law_forces(q[:, 0], v[:, 0], 0)
+        a[:, 0] = np.linalg.solve(mass, external[:, 0] - rows_t @ forces)
+        law_history[:, 0] = forces
+        previous_balance = rows_t @ forces - external[:, 0]
         for k in range(n_steps - 1):
             q_n, v_n, a_n = q[:, k], v[:, k], a[:, k]
             predictor_q = q_n + dt * v_n + dt * dt * (0.5 - beta) * a_n
             predictor_v = v_n + dt * (1.0 - gamma) * a_n
-            q_next = q_n + dt * v_n  # initial guess
+            q_next = q_n + dt * v_n + 0.5 * dt * dt * a_n  # constant-acceleration guess
+            target = external[:, k + 1]
             converged = False
             for _ in range(max_iterations):
                 a_next = (q_next - predictor_q) / (beta * dt * dt)
                 v_next = predictor_v + gamma * dt * a_next
-                internal, k_tangent, c_tangent, forces = law_forces(q_next, v_next, k + 1)
-                balance = damping @ v_next + stiffness @ q_next + internal - external[:, k + 1]
+                if n_laws:
+                    forces, weights = law_forces(q_next, v_next, k + 1)
+                    internal = rows_t @ forces
+                else:
+                    internal, weights = 0.0, None
+                balance = damping @ v_next + stiffness @ q_next + internal - target
                 residual = mass @ a_next + (1.0 + alpha) * balance - alpha * previous_balance
-                jacobian = mass / (beta * dt * dt) + (1.0 + alpha) * (
-                    gamma / (beta * dt) * (damping + c_tangent) + stiffness + k_tangent
-                )
-                correction = np.linalg.solve(jacobian, -residual)
+                if weights is None or not weights.any():
+                    # no law adds a tangent here (contacts open, zero slopes)
+                    correction = -(linear_inverse @ residual)
+                else:
+                    jacobian = linear_jacobian + (1.0 + alpha) * (
+                        rows_t @ (weights[:, None] * rows)
+                    )
+                    correction = np.linalg.solve(jacobian, -residual)
                 q_next = q_next + correction
                 if (
                     np.abs(correction).max() <= tolerance * q_scale
@@ -167,10 +221,20 @@ def nonlinear_time_response(
                 )
             a_next = (q_next - predictor_q) / (beta * dt * dt)
             v_next = predictor_v + gamma * dt * a_next
-            internal, _, _, forces = law_forces(q_next, v_next, k + 1)
             q[:, k + 1], v[:, k + 1], a[:, k + 1] = q_next, v_next, a_next
-            law_history[:, k + 1] = forces
-            previous_balance = damping @ v_next + stiffness @ q_next + internal - external[:, k + 1]
+            if n_laws:
+                forces, _ = law_forces(q_next, v_next, k + 1)
+                law_history[:, k + 1] = forces
+                internal = rows_t @ forces
+            else:
+                internal = 0.0
+            previous_balance = damping @ v_next + stiffness @ q_next + internal - target
+    return _outputs(system, outputs, q, v, a, displacement, velocity, law_history)
+
+
+def _outputs(system, outputs, q, v, a, displacement, velocity, law_history):
+    """Output channels from the motion; element forces include their laws."""
+    laws = system.nonlinear
     indices = system.output_indices(outputs)
     values = (
         system.output_displacement[indices] @ q
