@@ -21,8 +21,9 @@ import scipy.integrate
 from threadpoolctl import threadpool_limits
 
 sys.path.insert(0, str(Path(__file__).parent))
-import ridecomfort as rc  # noqa: E402
 from _nonlinear_truck import nonlinear_quarter_truck  # noqa: E402
+
+import ridecomfort as rc  # noqa: E402
 from ridecomfort.solve.spectral import excitation_inputs  # noqa: E402
 
 DURATION, SPEED = 10.0, 7.5  # s, m/s (27 km/h, the seed's speed)
