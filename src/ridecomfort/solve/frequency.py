@@ -259,6 +259,11 @@ def frequency_response(
         ``.H`` of shape (len(f), n_outputs, n_inputs), per unit input displacement [m].
     """
     grid = _check_grid(f)
+    if system.frequency_dependent or system.transfer_outputs:
+        # dynamic-stiffness tables and measured transfer outputs: exact per-frequency solve
+        from ridecomfort.model import frequency_dependent
+
+        return frequency_dependent.frequency_response(system, grid, inputs, outputs)
     out = system.output_indices(outputs)
     inp = system.input_indices(inputs)
     if method not in ("auto", "modal", "direct"):

@@ -248,6 +248,7 @@ def random_response(
         raise ModelError("the model has no inputs to excite", source=system.name)
     if outputs is None:
         outputs = [name for name in system.outputs if name.endswith(".acc")]
+        outputs += [name for name in system.transfer_outputs if name.endswith(".acc")]
     if f is None:
         n_low, n_high = getattr(excitation, "spatial_frequency_range", (0.011, 2.83))
         grid = default_frequency_grid(system, n_low * speeds.min(), n_high * speeds.max())

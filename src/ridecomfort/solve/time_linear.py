@@ -36,7 +36,7 @@ from numpy.typing import NDArray
 from threadpoolctl import threadpool_limits
 
 from ridecomfort.errors import ModelError, unknown
-from ridecomfort.model.system import LinearSystem
+from ridecomfort.model.system import LinearSystem, StateSpace
 
 Hold = Literal["linear", "constant"]
 
@@ -169,8 +169,27 @@ def linear_time_response(
     hold: Hold = "linear",
 ) -> NDArray[np.float64]:
     """Outputs (n_outputs, n_t) for input displacements and velocities (n_inputs, n_t)
-    sampled uniformly at `t`, starting at rest."""
-    space = system.state_space(outputs=outputs)
+    sampled uniformly at `t`, starting at rest.
+
+    A model with fitted frequency-dependent elements is integrated in its extended state
+    space (the Maxwell branch forces as extra states,
+    :func:`ridecomfort.model.frequency_dependent.fitted_state_space`)."""
+    if system.frequency_dependent:
+        from ridecomfort.model.frequency_dependent import fitted_state_space
+
+        extended = fitted_state_space(system)
+        rows = system.output_indices(outputs)
+        space = StateSpace(
+            A=extended.A,
+            B=extended.B,
+            C=extended.C[rows],
+            D=extended.D[rows],
+            states=extended.states,
+            inputs=extended.inputs,
+            outputs=tuple(extended.outputs[i] for i in rows),
+        )
+    else:
+        space = system.state_space(outputs=outputs)
     dt = float(t[1] - t[0])
     if not np.allclose(np.diff(t), dt, rtol=1e-9, atol=0):
         raise ModelError("the time base must be uniform")
