@@ -43,6 +43,7 @@ _LAZY_MODULES = {
     "sperling": "ridecomfort.evaluate.sperling",
     "bands": "ridecomfort.evaluate.bands",
     "units": "ridecomfort.units",
+    "validate": "ridecomfort.validate",
 }
 
 __all__ = ["ModelError", "__version__", *_LAZY_NAMES, *_LAZY_MODULES]
