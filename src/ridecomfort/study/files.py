@@ -1,0 +1,749 @@
+"""Study files (TOML): parse, validate with errors naming file, field and what is valid.
+
+.. code-block:: toml
+
+    model = "quarter_truck_4dof"            # bundled name, or a path relative to this file
+    name = "seat_sweep"
+
+    [variables.seat_k]
+    parameter = "seat_suspension.k"         # or parameters = [...] (shared variable)
+    bounds = ["14.5 N/mm", "58 N/mm"]       # or percent = [80, 120], or range = "80-120 %"
+    levels = [...]                          # optional explicit DOE levels
+
+    [load_cases.B]
+    road = "B"                              # ISO 8608 class, or gd_n0 = "64e-6 m^3"
+    speeds = ["40 km/h", "60 km/h"]
+    coherence = "isotropic"                 # optional, as rc.excitation.ISO8608
+
+    [responses.seat]                        # kinds: see ridecomfort.study.responses
+    kind = "weighted_rms"
+    position = "driver_seat"
+    axis = "z"
+
+    [[objectives]]
+    response = "seat"
+    reduce = "max"                          # max | mean | min | rms | "B/60kmh"
+
+    [[constraints]]
+    response = "travel"
+    upper = "50 mm"
+
+    [solver]                                # the fixed frequency grid of the batched solver
+    points = 1200                           # geometric points over the road's band
+    [run]
+    block = 2000                            # designs per task
+    workers = 1
+    seed = 1
+
+    [oat]        percent = 20
+    [grid]       variables = ["seat_k", "seat_c"], points = 21
+    [doe]        design = "full_factorial" | "taguchi" | "lhs", levels = 3, array = "L27",
+                 samples = 60
+    [sensitivity] method = "sobol" | "morris", samples = 1024
+    [surrogate]  kind = "quadratic" | "gp", samples = 80, validation = 200, folds = 5
+    [optimize]   algorithm = "ga" | "nsga2" | "pso" | "cmopso", population, generations,
+                 on = "model" | "surrogate", encoding = "real" | "binary", bits, crossover,
+                 mutation
+
+The method tables present run in that order (oat, grid, doe, sensitivity, surrogate,
+optimize).
+"""
+
+from __future__ import annotations
+
+import math
+import re
+import tomllib
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from ridecomfort.errors import ModelError, unknown
+from ridecomfort.study.responses import (
+    DESIGN_KINDS,
+    KINDS,
+    REDUCTIONS,
+    Goal,
+    LoadCase,
+    Response,
+    Term,
+)
+from ridecomfort.study.space import DesignSpace, Variable
+from ridecomfort.units import to_si
+
+METHODS = ("oat", "grid", "doe", "sensitivity", "surrogate", "optimize")
+TOP_KEYS = (
+    "model",
+    "name",
+    "description",
+    "source",
+    "notes",
+    "variables",
+    "load_cases",
+    "responses",
+    "objectives",
+    "constraints",
+    "solver",
+    "run",
+    *METHODS,
+)
+DEFAULT_POINTS = 1200
+_RESPONSE_DIMENSION = {
+    "weighted_rms": "acceleration",
+    "band_rms": None,
+    "rms": None,
+    "vdv": None,
+    "overall": "acceleration",
+    "travel": "length",
+    "tyre_load": "force",
+    "frequency": "frequency",
+    "static_deflection": "length",
+    "partial_frequency": "frequency",
+}
+_RESPONSE_KEYS = {
+    "weighted_rms": ("position", "axis", "band"),
+    "band_rms": ("channel", "band", "weighting"),
+    "rms": ("channel", "weighting", "band"),
+    "vdv": ("position", "axis", "duration"),
+    "overall": ("terms",),
+    "travel": ("element",),
+    "tyre_load": ("element", "relative"),
+    "frequency": ("mode", "dominant"),
+    "static_deflection": ("element",),
+    "partial_frequency": ("element",),
+}
+
+
+@dataclass
+class Study:
+    """A parsed, validated study.
+
+    Attributes
+    ----------
+    source
+        The study file path (for messages and the default output folder).
+    name
+        Study name.
+    model
+        The baseline :class:`ridecomfort.model.Model`.
+    space
+        :class:`~ridecomfort.study.space.DesignSpace`.
+    cases, responses, objectives, constraints
+        Load cases, responses and goals.
+    f
+        Frequency grid of the batched solver [Hz].
+    run
+        ``block``, ``workers``, ``seed``.
+    methods
+        ``{method: options}`` in run order.
+    """
+
+    source: str
+    name: str
+    model: Any
+    space: DesignSpace
+    cases: list[LoadCase]
+    responses: list[Response]
+    objectives: list[Goal]
+    constraints: list[Goal]
+    f: np.ndarray
+    run: dict[str, Any]
+    methods: dict[str, dict[str, Any]] = field(default_factory=dict)
+    document: dict[str, Any] = field(default_factory=dict)
+
+    def evaluator(self):
+        """The :class:`~ridecomfort.study.responses.Evaluator` of this study."""
+        from ridecomfort.study.kernel import BatchedModel
+        from ridecomfort.study.responses import Evaluator
+
+        batched = BatchedModel(self.model, self.space.parameters, self.space.parameter_bounds())
+        return Evaluator(batched, self.space, self.responses, self.cases, self.f)
+
+
+def _table(document: dict, key: str, source: str) -> dict:
+    value = document.get(key, {})
+    if not isinstance(value, dict):
+        raise ModelError(f"expected a table [{key}]", source=source, field=key)
+    return value
+
+
+def _check_keys(table: dict, valid, source: str, where: str) -> None:
+    for key in table:
+        if key not in valid:
+            raise ModelError(unknown("key", key, valid), source=source, field=f"{where}.{key}")
+
+
+_PERCENT = re.compile(r"^\s*([0-9.]+)\s*(?:-|–|to|\.\.)\s*([0-9.]+)\s*%")
+
+
+def _variable(name: str, spec: Any, model, source: str) -> Variable:
+    where = f"variables.{name}"
+    if not isinstance(spec, dict):
+        raise ModelError("expected a table", source=source, field=where)
+    _check_keys(
+        spec,
+        ("parameter", "parameters", "bounds", "percent", "range", "levels", "description"),
+        source,
+        where,
+    )
+    if "parameter" in spec:
+        names = [spec["parameter"]]
+    elif "parameters" in spec:
+        names = list(spec["parameters"])
+    else:
+        raise ModelError(
+            "give parameter = 'element.k' (or parameters = [...] for a shared variable)",
+            source=source,
+            field=where,
+        )
+    valid = model.parameters
+    for parameter in names:
+        if parameter not in valid:
+            raise ModelError(
+                unknown("parameter", str(parameter), valid),
+                source=source,
+                field=f"{where}.parameter",
+            )
+    dimensions = {model.parameter_dimension(parameter) for parameter in names}
+    percent = spec.get("percent")
+    if "range" in spec:
+        match = _PERCENT.match(str(spec["range"]))
+        if not match:
+            raise ModelError(
+                f"range must read like '80-120 %' (percent of baseline), got {spec['range']!r}",
+                source=source,
+                field=f"{where}.range",
+            )
+        percent = [float(match.group(1)), float(match.group(2))]
+    if (percent is None) == ("bounds" not in spec):
+        raise ModelError(
+            "give exactly one of bounds = [lower, upper] (with units) or percent = [80, 120] "
+            "(or range = '80-120 %')",
+            source=source,
+            field=where,
+        )
+    baselines = [valid[parameter] for parameter in names]
+    levels = None
+    if percent is not None:
+        if len(percent) != 2 or not 0 <= float(percent[0]) < float(percent[1]):
+            raise ModelError(
+                f"percent must be [lower, upper] with 0 <= lower < upper, got {percent!r}",
+                source=source,
+                field=f"{where}.percent",
+            )
+        if any(value == 0.0 for value in baselines):
+            zero = [p for p, v in zip(names, baselines, strict=True) if v == 0.0]
+            raise ModelError(
+                f"a percentage of baseline needs a non-zero baseline; {', '.join(zero)} is 0: "
+                "give bounds instead",
+                source=source,
+                field=f"{where}.percent",
+            )
+        lower, upper = float(percent[0]) / 100.0, float(percent[1]) / 100.0
+        baseline, scale, unit = 1.0, True, "x baseline"
+        if "levels" in spec:
+            levels = tuple(float(value) / 100.0 for value in spec["levels"])
+    else:
+        if len(dimensions) != 1:
+            raise ModelError(
+                f"a shared variable with bounds must move parameters of one dimension, got "
+                f"{sorted(dimensions)}",
+                source=source,
+                field=where,
+            )
+        dimension = dimensions.pop()
+        bounds = spec["bounds"]
+        if not isinstance(bounds, list) or len(bounds) != 2:
+            raise ModelError(
+                "bounds must be [lower, upper]", source=source, field=f"{where}.bounds"
+            )
+        lower, upper = (
+            to_si(value, dimension, source=source, field=f"{where}.bounds") for value in bounds
+        )
+        if not lower < upper:
+            raise ModelError(
+                f"lower bound {lower:g} must be below upper bound {upper:g}",
+                source=source,
+                field=f"{where}.bounds",
+            )
+        if len(set(baselines)) > 1:
+            baseline = float(np.mean(baselines))
+        else:
+            baseline = baselines[0]
+        scale, unit = False, model.parameter_unit(names[0])
+        if "levels" in spec:
+            levels = tuple(
+                to_si(value, dimension, source=source, field=f"{where}.levels")
+                for value in spec["levels"]
+            )
+    return Variable(name, tuple(names), lower, upper, baseline, scale, levels, unit)
+
+
+def _check_bounds(space: DesignSpace, model, source: str) -> None:
+    """Every variable at either bound (others at baseline) must give a valid model."""
+    for variable in space.variables:
+        for label, value in (("lower", variable.lower), ("upper", variable.upper)):
+            changes = {
+                name: (value * space.baseline_parameters[name] if variable.scale else value)
+                for name in variable.parameters
+            }
+            try:
+                model.with_parameters(changes)
+            except ModelError as error:
+                raise ModelError(
+                    f"the {label} bound gives an invalid model: {error.reason}",
+                    source=source,
+                    field=f"variables.{variable.name}",
+                ) from None
+            for name, number in changes.items():
+                dimension = model.parameter_dimension(name)
+                if dimension in ("mass", "inertia") and number <= 0.0:
+                    raise ModelError(
+                        f"the {label} bound makes {name} = {number:g} "
+                        f"{model.parameter_unit(name)}: a {dimension} must be positive",
+                        source=source,
+                        field=f"variables.{variable.name}",
+                    )
+                if (
+                    dimension
+                    in ("stiffness", "damping", "rotational_stiffness", "rotational_damping")
+                    and number < 0.0
+                ):
+                    raise ModelError(
+                        f"the {label} bound makes {name} = {number:g} "
+                        f"{model.parameter_unit(name)}: a {dimension} cannot be negative",
+                        source=source,
+                        field=f"variables.{variable.name}",
+                    )
+
+
+def _load_case(name: str, spec: Any, source: str) -> LoadCase:
+    from ridecomfort.excitation import ISO8608
+
+    where = f"load_cases.{name}"
+    if not isinstance(spec, dict):
+        raise ModelError("expected a table", source=source, field=where)
+    _check_keys(
+        spec, ("road", "gd_n0", "waviness", "coherence", "speeds", "description"), source, where
+    )
+    if "speeds" not in spec or not isinstance(spec["speeds"], list) or not spec["speeds"]:
+        raise ModelError(
+            "give speeds = ['40 km/h', ...] (a non-empty list)", source=source, field=where
+        )
+    speeds = tuple(
+        to_si(value, "speed", source=source, field=f"{where}.speeds") for value in spec["speeds"]
+    )
+    if any(speed <= 0 for speed in speeds):
+        raise ModelError("speeds must be positive", source=source, field=f"{where}.speeds")
+    options = {key: spec[key] for key in ("waviness", "coherence") if key in spec}
+    try:
+        if "road" in spec:
+            excitation = ISO8608(str(spec["road"]), **options)
+        elif "gd_n0" in spec:
+            excitation = ISO8608(gd_n0=spec["gd_n0"], **options)
+        else:
+            raise ModelError(
+                "give road = 'B' (ISO 8608 class) or gd_n0 = '64e-6 m^3'",
+                source=source,
+                field=where,
+            )
+    except ModelError as error:
+        if error.source:
+            raise
+        raise ModelError(
+            error.reason, source=source, field=f"{where}.{error.field or 'road'}"
+        ) from None
+    return LoadCase(name, excitation, speeds)
+
+
+def _band(value: Any, source: str, where: str) -> tuple[float, float] | None:
+    if value is None:
+        return None
+    if not isinstance(value, list) or len(value) != 2:
+        raise ModelError("band must be [low, high] in Hz", source=source, field=where)
+    low, high = (to_si(v, "frequency", source=source, field=where) for v in value)
+    if not 0 < low < high:
+        raise ModelError(
+            f"band must have 0 < low < high, got {value!r}", source=source, field=where
+        )
+    return (low, high)
+
+
+def _position_term(
+    system, position: str, axis: str, source: str, where: str, band=None, factor=1.0
+) -> Term:
+    from ridecomfort.evaluate import iso2631
+
+    if position not in system.positions:
+        raise ModelError(
+            unknown("measuring position", position, system.positions),
+            source=source,
+            field=f"{where}.position",
+        )
+    kind, axes = system.positions[position]
+    if axis not in axes:
+        raise ModelError(
+            unknown(f"axis of position '{position}'", axis, axes),
+            source=source,
+            field=f"{where}.axis",
+        )
+    weighting = iso2631.axis_entry(kind, axis).weighting
+    return Term(f"{position}.{axis}.acc", weighting, band, factor)
+
+
+def _response(name: str, spec: Any, system, source: str) -> Response:
+    from ridecomfort.evaluate.iso8041 import WEIGHTINGS
+
+    where = f"responses.{name}"
+    if not isinstance(spec, dict) or "kind" not in spec:
+        raise ModelError(f"give kind = one of {', '.join(KINDS)}", source=source, field=where)
+    kind = spec["kind"]
+    if kind not in KINDS:
+        raise ModelError(
+            unknown("response kind", str(kind), KINDS), source=source, field=f"{where}.kind"
+        )
+    _check_keys(spec, ("kind", "unit", "description", *_RESPONSE_KEYS[kind]), source, where)
+
+    def need(key):
+        if key not in spec:
+            raise ModelError(f"a '{kind}' response needs '{key}'", source=source, field=where)
+        return spec[key]
+
+    def channel_checked(channel):
+        if channel not in system.outputs:
+            raise ModelError(
+                unknown("output channel", str(channel), system.outputs),
+                source=source,
+                field=f"{where}.channel",
+            )
+        return channel
+
+    def element_checked():
+        element = need("element")
+        if f"{element}.deflection" not in system.outputs:
+            elements = sorted(
+                {o.rsplit(".", 1)[0] for o in system.outputs if o.endswith(".deflection")}
+            )
+            raise ModelError(
+                unknown("element", str(element), elements), source=source, field=f"{where}.element"
+            )
+        return element
+
+    def weighting_checked(value):
+        if value is None:
+            return None
+        if value not in WEIGHTINGS:
+            raise ModelError(
+                unknown("weighting", str(value), WEIGHTINGS),
+                source=source,
+                field=f"{where}.weighting",
+            )
+        return value
+
+    band = _band(spec.get("band"), source, f"{where}.band")
+    if kind == "weighted_rms":
+        term = _position_term(system, need("position"), need("axis"), source, where, band)
+        return Response(name, kind, (term,))
+    if kind == "vdv":
+        term = _position_term(system, need("position"), need("axis"), source, where)
+        duration = to_si(need("duration"), "time", source=source, field=f"{where}.duration")
+        if duration <= 0:
+            raise ModelError("duration must be positive", source=source, field=f"{where}.duration")
+        return Response(name, kind, (term,), duration=duration)
+    if kind == "band_rms":
+        if band is None:
+            need("band")
+        channel = channel_checked(need("channel"))
+        return Response(
+            name, kind, (Term(channel, weighting_checked(spec.get("weighting")), band),)
+        )
+    if kind == "rms":
+        channel = channel_checked(need("channel"))
+        return Response(
+            name, kind, (Term(channel, weighting_checked(spec.get("weighting")), band),)
+        )
+    if kind == "overall":
+        terms_spec = need("terms")
+        if not isinstance(terms_spec, dict) or not terms_spec:
+            raise ModelError(
+                "terms must be a table {'position.axis' = factor}",
+                source=source,
+                field=f"{where}.terms",
+            )
+        terms = []
+        for key, factor in terms_spec.items():
+            position, _, axis = str(key).rpartition(".")
+            terms.append(
+                _position_term(
+                    system, position, axis, source, f"{where}.terms", None, float(factor)
+                )
+            )
+        return Response(name, kind, tuple(terms))
+    if kind == "travel":
+        element = element_checked()
+        return Response(name, kind, (Term(f"{element}.deflection", None, None),), element=element)
+    if kind == "tyre_load":
+        element = element_checked()
+        return Response(
+            name,
+            kind,
+            (Term(f"{element}.force", None, None),),
+            element=element,
+            relative=bool(spec.get("relative", False)),
+        )
+    if kind == "frequency":
+        if ("mode" in spec) == ("dominant" in spec):
+            raise ModelError(
+                "give mode = N (1 = lowest) or dominant = 'body.z'", source=source, field=where
+            )
+        if "mode" in spec:
+            mode = spec["mode"]
+            if not isinstance(mode, int) or not 1 <= mode <= len(system.dofs):
+                raise ModelError(
+                    f"mode must be an integer 1-{len(system.dofs)}",
+                    source=source,
+                    field=f"{where}.mode",
+                )
+            return Response(name, kind, mode=mode)
+        dof = spec["dominant"]
+        if dof not in system.dofs:
+            raise ModelError(
+                unknown("DOF", str(dof), system.dofs), source=source, field=f"{where}.dominant"
+            )
+        return Response(name, kind, dominant=dof)
+    element = element_checked()
+    return Response(name, kind, element=element)
+
+
+def _goal(
+    spec: Any,
+    responses: dict[str, Response],
+    evaluator_columns,
+    source: str,
+    where: str,
+    constraint: bool,
+) -> Goal:
+    keys = (
+        ("response", "reduce", "lower", "upper") if constraint else ("response", "reduce", "sense")
+    )
+    if not isinstance(spec, dict) or "response" not in spec:
+        raise ModelError("give response = 'name'", source=source, field=where)
+    _check_keys(spec, keys, source, where)
+    name = spec["response"]
+    if name not in responses:
+        raise ModelError(
+            unknown("response", str(name), responses), source=source, field=f"{where}.response"
+        )
+    response = responses[name]
+    reduce = str(spec.get("reduce", "max"))
+    labels = evaluator_columns(response)
+    if reduce not in REDUCTIONS and reduce not in labels:
+        raise ModelError(
+            f"no load case produces '{name}@{reduce}': "
+            + unknown("reduction", reduce, [*REDUCTIONS, *labels]),
+            source=source,
+            field=f"{where}.reduce",
+        )
+    if not constraint:
+        sense = spec.get("sense", "minimize")
+        if sense not in ("minimize", "maximize"):
+            raise ModelError(
+                unknown("sense", str(sense), ("minimize", "maximize")),
+                source=source,
+                field=f"{where}.sense",
+            )
+        return Goal(name, reduce, sense)
+    dimension = _RESPONSE_DIMENSION[response.kind]
+    if response.kind == "tyre_load" and response.relative:
+        dimension = "dimensionless"
+
+    def bound(key):
+        if key not in spec:
+            return None
+        value = spec[key]
+        if dimension is None or isinstance(value, int | float):
+            if not isinstance(value, int | float) or isinstance(value, bool):
+                raise ModelError(
+                    f"{key} must be a number (SI) for a '{response.kind}' response",
+                    source=source,
+                    field=f"{where}.{key}",
+                )
+            return float(value)
+        return to_si(value, dimension, source=source, field=f"{where}.{key}")
+
+    lower, upper = bound("lower"), bound("upper")
+    if lower is None and upper is None:
+        raise ModelError("a constraint needs lower and/or upper", source=source, field=where)
+    if lower is not None and upper is not None and not lower < upper:
+        raise ModelError(
+            f"lower {lower:g} must be below upper {upper:g}", source=source, field=where
+        )
+    return Goal(name, reduce, "minimize", lower, upper)
+
+
+def parse_study(
+    document: dict[str, Any], source: str = "<study>", base: Path | None = None
+) -> Study:
+    """Validate a study document (a parsed TOML mapping) and build the :class:`Study`."""
+    from ridecomfort.model import load_model
+
+    _check_keys(document, TOP_KEYS, source, "study")
+    if "model" not in document:
+        raise ModelError(
+            "give model = 'bundled_name' or a path to a model .toml", source=source, field="model"
+        )
+    model_ref = str(document["model"])
+    path = Path(model_ref)
+    if path.suffix == ".toml" and not path.is_absolute() and base is not None:
+        path = base / path
+    try:
+        model = load_model(path if path.suffix else model_ref)
+    except ModelError as error:
+        raise ModelError(
+            error.reason if not error.source or error.source == str(path) else str(error),
+            source=source,
+            field="model",
+        ) from None
+    system = model.assemble()
+    variables_spec = _table(document, "variables", source)
+    if not variables_spec:
+        raise ModelError(
+            "a study needs at least one [variables.NAME]", source=source, field="variables"
+        )
+    variables = tuple(_variable(name, spec, model, source) for name, spec in variables_spec.items())
+    used: dict[str, str] = {}
+    for variable in variables:
+        for parameter in variable.parameters:
+            if parameter in used:
+                raise ModelError(
+                    f"parameter {parameter} is moved by variables '{used[parameter]}' and "
+                    f"'{variable.name}'; a parameter belongs to one variable",
+                    source=source,
+                    field=f"variables.{variable.name}",
+                )
+            used[parameter] = variable.name
+            if (
+                any(parameter.startswith(f"{name}.position") for name in system.inputs)
+                or parameter == "gravity"
+            ):
+                raise ModelError(
+                    f"{parameter} cannot be a design variable (road inputs and gravity are "
+                    "fixed by the load cases)",
+                    source=source,
+                    field=f"variables.{variable.name}",
+                )
+    parameters = model.parameters
+    space = DesignSpace(variables, {name: parameters[name] for name in used})
+    _check_bounds(space, model, source)
+    cases = [
+        _load_case(name, spec, source)
+        for name, spec in _table(document, "load_cases", source).items()
+    ]
+    responses_spec = _table(document, "responses", source)
+    if not responses_spec:
+        raise ModelError(
+            "a study needs at least one [responses.NAME]", source=source, field="responses"
+        )
+    responses = [_response(name, spec, system, source) for name, spec in responses_spec.items()]
+    if not cases and any(r.spectral for r in responses):
+        spectral = [r.name for r in responses if r.spectral]
+        raise ModelError(
+            f"responses {', '.join(spectral)} need a road: add [load_cases.NAME] with road "
+            "and speeds",
+            source=source,
+            field="load_cases",
+        )
+    by_name = {response.name: response for response in responses}
+
+    def labels(response):
+        if not response.spectral:
+            return []
+        return [label for case in cases for label in case.labels()]
+
+    objectives = [
+        _goal(spec, by_name, labels, source, f"objectives[{i}]", False)
+        for i, spec in enumerate(document.get("objectives", []))
+    ]
+    constraints = [
+        _goal(spec, by_name, labels, source, f"constraints[{i}]", True)
+        for i, spec in enumerate(document.get("constraints", []))
+    ]
+    solver = _table(document, "solver", source)
+    _check_keys(solver, ("points", "f_min", "f_max"), source, "solver")
+    points = int(solver.get("points", DEFAULT_POINTS))
+    if points < 50:
+        raise ModelError("solver.points must be at least 50", source=source, field="solver.points")
+    if cases:
+        low = min(case.excitation.spatial_frequency_range[0] * min(case.speeds) for case in cases)
+        high = max(case.excitation.spatial_frequency_range[1] * max(case.speeds) for case in cases)
+    else:
+        low, high = 0.1, 100.0
+    low = to_si(
+        solver.get("f_min", max(low, 0.05)), "frequency", source=source, field="solver.f_min"
+    )
+    high = to_si(
+        solver.get("f_max", min(high, 200.0)), "frequency", source=source, field="solver.f_max"
+    )
+    for response in responses:
+        for term in response.terms:
+            if term.band is not None and not (low <= term.band[0] and term.band[1] <= high):
+                raise ModelError(
+                    f"band {term.band[0]:g}-{term.band[1]:g} Hz lies outside the solver's "
+                    f"frequency grid {low:g}-{high:g} Hz (set solver.f_min / f_max)",
+                    source=source,
+                    field=f"responses.{response.name}.band",
+                )
+    f = np.geomspace(low, high, points)
+    run = {"block": 2000, "workers": 1, "seed": 1}
+    run_spec = _table(document, "run", source)
+    _check_keys(run_spec, tuple(run), source, "run")
+    run.update(run_spec)
+    methods = {}
+    for method in METHODS:
+        if method in document:
+            options = document[method]
+            if not isinstance(options, dict):
+                raise ModelError("expected a table", source=source, field=method)
+            methods[method] = options
+    if not methods:
+        raise ModelError(
+            f"the study names no method: add one of [{'], ['.join(METHODS)}]",
+            source=source,
+            field="study",
+        )
+    if "optimize" in methods and not objectives:
+        raise ModelError(
+            "[optimize] needs at least one [[objectives]]", source=source, field="objectives"
+        )
+    name = str(document.get("name", Path(source).stem))
+    return Study(
+        source,
+        name,
+        model,
+        space,
+        cases,
+        responses,
+        objectives,
+        constraints,
+        f,
+        run,
+        methods,
+        document,
+    )
+
+
+def load_study(path: str | Path) -> Study:
+    """Read and validate a study file."""
+    path = Path(path)
+    if not path.is_file():
+        raise ModelError(f"no such study file: {path}", source=str(path))
+    try:
+        document = tomllib.loads(path.read_text(encoding="utf-8"))
+    except tomllib.TOMLDecodeError as error:
+        raise ModelError(f"not valid TOML: {error}", source=str(path)) from None
+    return parse_study(document, str(path), path.parent)
+
+
+__all__ = ["Study", "load_study", "parse_study", "DESIGN_KINDS", "math"]

@@ -1,0 +1,529 @@
+"""Batched evaluation of many designs of one model: assembly, modes, statics, spectra.
+
+A design changes some model parameters. Most parameters a study varies (masses, inertias,
+stiffnesses, damping) enter the assembled matrices *affinely* and independently:
+``K(theta) = K_0 + sum_p (theta_p - theta_p0) dK_p`` and so on for M, C, the input matrices,
+the output maps and the gravity load. :class:`BatchedModel` finds this out by *probing*
+``model.with_parameters(...).assemble()`` (the reference assembly, never re-implemented
+here): it assembles at each parameter's two bounds and checks that the baseline lies on
+the straight line between them, then checks one joint design against the superposition.
+Parameters that fail (geometry: mount positions enter quadratically) are assembled design
+by design through the reference path; the spectral solve stays batched either way.
+
+Spectral solve, per design, with state ``x = [q, q']`` and ``A = V diag(lambda) V^-1``:
+
+.. math::
+
+    H(\\omega) = P\\, \\mathrm{diag}\\big(1/(j\\omega - \\lambda)\\big)\\, (Q_d + j\\omega Q_v)
+                 + D_d + j\\omega D_v
+
+so every frequency costs one batched matrix product. The eigen solution is checked against
+a direct solve of ``(K - omega^2 M + j omega C) X = B_d + j omega B_v`` at probe
+frequencies; a design that disagrees (defective or ill-conditioned eigenvectors) is solved
+directly on the whole grid. The input cross-spectral matrix is factored once per speed and
+frequency, ``S_u = L L^H`` (rank 2 for a two-track road), so an output's PSD is
+``sum_r |H L_r|^2`` and a (weighted, band-limited) mean square is one dot product with a
+quadrature vector built from :func:`ridecomfort.evaluate.iso2631.rms_from_psd`.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ridecomfort.errors import ModelError
+
+Array = NDArray[np.float64]
+
+#: names of the LinearSystem arrays a design can change
+MATRICES = (
+    "M",
+    "C",
+    "K",
+    "input_stiffness",
+    "input_damping",
+    "output_displacement",
+    "output_velocity",
+    "output_acceleration",
+    "feedthrough_displacement",
+    "feedthrough_velocity",
+    "gravity_load",
+)
+#: relative tolerance of the affinity probe (assembly is exact to rounding)
+AFFINE_TOLERANCE = 1e-9
+#: relative disagreement between the modal and the direct FRF that sends a design to the
+#: direct solve (as ``solve.frequency.AUTO_CHECK_TOLERANCE``)
+MODAL_CHECK_TOLERANCE = 1e-7
+#: bytes of the largest complex work array of one inner chunk of designs
+CHUNK_BYTES = 48 * 2**20
+
+
+def _arrays(system) -> dict[str, Array]:
+    return {name: np.asarray(getattr(system, name), dtype=float) for name in MATRICES}
+
+
+def _close(first: Array, second: Array, scale: float) -> bool:
+    return bool(np.all(np.abs(first - second) <= AFFINE_TOLERANCE * max(scale, 1e-300)))
+
+
+@dataclass(frozen=True)
+class Matrices:
+    """Assembled arrays of a batch of designs, leading axis the design.
+
+    Attributes
+    ----------
+    M, C, K
+        (n_designs, n, n) mass [kg], damping [N s/m] and stiffness [N/m] matrices.
+    Bd, Bv
+        (n_designs, n, n_in) input stiffness and damping matrices.
+    Yd, Yv, Ya, Dd, Dv
+        (n_designs, n_outputs, n) / (n_designs, n_outputs, n_in) output maps of all outputs.
+    g
+        (n_designs, n) gravity load [N].
+    ok
+        (n_designs,) False where the design could not be assembled.
+    reason
+        Reason per failed design ("" when ok).
+    """
+
+    M: Array
+    C: Array
+    K: Array
+    Bd: Array
+    Bv: Array
+    Yd: Array
+    Yv: Array
+    Ya: Array
+    Dd: Array
+    Dv: Array
+    g: Array
+    ok: NDArray[np.bool_]
+    reason: list[str]
+
+
+class BatchedModel:
+    """A model with some parameters free, assembled for many designs at once.
+
+    Parameters
+    ----------
+    model
+        The :class:`ridecomfort.model.Model` (baseline).
+    parameters
+        Dotted parameter names that vary.
+    bounds
+        ``{name: (lower, upper)}`` SI range of each parameter, used to probe affinity
+        (both bounds must give a valid model).
+
+    Attributes
+    ----------
+    affine, general
+        The parameters assembled by superposition and design by design.
+    """
+
+    def __init__(
+        self, model, parameters: Sequence[str], bounds: dict[str, tuple[float, float]]
+    ) -> None:
+        self.model = model
+        self.parameters = list(parameters)
+        baseline_values = model.parameters
+        self.baseline = np.array([baseline_values[name] for name in self.parameters])
+        self.system = model.assemble()
+        if not self.system.is_linear:
+            raise ModelError(
+                "design studies use the spectral solver, which needs a linear model; this "
+                "model has nonlinear elements",
+                source=model.source,
+            )
+        if self.system.frequency_dependent:
+            raise ModelError(
+                "design studies do not yet batch frequency-dependent elements",
+                source=model.source,
+            )
+        self.base = _arrays(self.system)
+        self.derivatives: dict[str, dict[str, Array]] = {}
+        general: list[str] = []
+        for name, value in zip(self.parameters, self.baseline, strict=True):
+            lower, upper = bounds[name]
+            low = _arrays(model.with_parameters({name: lower}).assemble())
+            high = _arrays(model.with_parameters({name: upper}).assemble())
+            slope = {key: (high[key] - low[key]) / (upper - lower) for key in MATRICES}
+            linear = all(
+                _close(
+                    low[key] + (value - lower) * slope[key],
+                    self.base[key],
+                    max(np.abs(self.base[key]).max(initial=0.0), np.abs(high[key]).max()),
+                )
+                for key in MATRICES
+            )
+            if linear:
+                self.derivatives[name] = slope
+            else:
+                general.append(name)
+        self.affine = [name for name in self.parameters if name in self.derivatives]
+        self.general = general
+        if len(self.affine) > 1:  # superposition check at one joint design
+            rng = np.random.default_rng(0)
+            joint = {}
+            for name in self.affine:
+                lower, upper = bounds[name]
+                joint[name] = float(lower + rng.uniform(0.2, 0.8) * (upper - lower))
+            exact = _arrays(model.with_parameters(joint).assemble())
+            index = [self.parameters.index(name) for name in self.affine]
+            predicted = self._superpose(
+                np.array([[joint[name] for name in self.affine]]), index_of=index
+            )
+            if not all(
+                _close(predicted[key][0], exact[key], np.abs(exact[key]).max(initial=1.0))
+                for key in MATRICES
+            ):
+                self.general = list(self.parameters)
+                self.affine = []
+        self._affine_index = [self.parameters.index(name) for name in self.affine]
+        self._general_index = [self.parameters.index(name) for name in self.general]
+
+    def _superpose(self, values: Array, index_of: list[int]) -> dict[str, Array]:
+        """Arrays at designs `values` (n_designs, n_affine) by superposition."""
+        names = [self.parameters[i] for i in index_of]
+        delta = values - self.baseline[index_of]
+        out = {}
+        for key in MATRICES:
+            base = self.base[key]
+            if not names:
+                out[key] = np.broadcast_to(base, (values.shape[0], *base.shape)).copy()
+                continue
+            slopes = np.stack([self.derivatives[name][key].ravel() for name in names])
+            out[key] = (base.ravel() + delta @ slopes).reshape(values.shape[0], *base.shape)
+        return out
+
+    def matrices(self, theta: Array) -> Matrices:
+        """Assemble designs `theta` (n_designs, n_parameters) [SI]."""
+        theta = np.atleast_2d(np.asarray(theta, dtype=float))
+        n_designs = theta.shape[0]
+        ok = np.ones(n_designs, dtype=bool)
+        reason = [""] * n_designs
+        if not self.general:
+            arrays = self._superpose(theta[:, self._affine_index], self._affine_index)
+        else:
+            arrays = {key: np.empty((n_designs, *self.base[key].shape)) for key in MATRICES}
+            for d in range(n_designs):
+                changes = {
+                    name: float(value)
+                    for name, value in zip(self.parameters, theta[d], strict=True)
+                }
+                try:
+                    one = _arrays(self.model.with_parameters(changes).assemble())
+                except ModelError as error:
+                    ok[d] = False
+                    reason[d] = f"invalid model: {error.reason}"
+                    one = self.base
+                for key in MATRICES:
+                    arrays[key][d] = one[key]
+        return Matrices(
+            M=arrays["M"],
+            C=arrays["C"],
+            K=arrays["K"],
+            Bd=arrays["input_stiffness"],
+            Bv=arrays["input_damping"],
+            Yd=arrays["output_displacement"],
+            Yv=arrays["output_velocity"],
+            Ya=arrays["output_acceleration"],
+            Dd=arrays["feedthrough_displacement"],
+            Dv=arrays["feedthrough_velocity"],
+            g=arrays["gravity_load"],
+            ok=ok,
+            reason=reason,
+        )
+
+
+def check_physical(matrices: Matrices) -> None:
+    """Mark designs whose mass matrix is not positive definite or whose stiffness or
+    damping matrix has a negative eigenvalue (a non-physical or unstable design)."""
+    for label, array, strict in (
+        ("mass", matrices.M, True),
+        ("stiffness", matrices.K, False),
+        ("damping", matrices.C, False),
+    ):
+        eigenvalues = np.linalg.eigvalsh(array)
+        scale = np.maximum(np.abs(eigenvalues).max(axis=1), 1e-300)
+        bad = (eigenvalues[:, 0] <= 0.0) if strict else (eigenvalues[:, 0] < -1e-9 * scale)
+        for d in np.flatnonzero(bad & matrices.ok):
+            matrices.ok[d] = False
+            matrices.reason[d] = (
+                f"non-physical design: the {label} matrix is not positive "
+                f"{'definite' if strict else 'semi-definite'} (smallest eigenvalue "
+                f"{eigenvalues[d, 0]:.3g})"
+            )
+
+
+@dataclass(frozen=True)
+class Modal:
+    """Eigen solution of a batch: ``lambda`` (n_designs, 2n), state eigenvectors."""
+
+    poles: NDArray[np.complex128]
+    vectors: NDArray[np.complex128]
+
+
+def state_matrix(matrices: Matrices) -> tuple[Array, Array]:
+    """``A`` (n_designs, 2n, 2n) and ``M^-1`` of a batch."""
+    n_designs, n, _ = matrices.M.shape
+    m_inv = np.linalg.inv(matrices.M)
+    a = np.zeros((n_designs, 2 * n, 2 * n))
+    a[:, :n, n:] = np.eye(n)
+    a[:, n:, :n] = -m_inv @ matrices.K
+    a[:, n:, n:] = -m_inv @ matrices.C
+    return a, m_inv
+
+
+def poles(matrices: Matrices) -> NDArray[np.complex128]:
+    """Poles [rad/s] of every design, (n_designs, 2n)."""
+    n = matrices.M.shape[1]
+    safe = Matrices(
+        np.where(matrices.ok[:, None, None], matrices.M, np.eye(n)),
+        *[
+            getattr(matrices, name)
+            for name in ("C", "K", "Bd", "Bv", "Yd", "Yv", "Ya", "Dd", "Dv", "g", "ok", "reason")
+        ],
+    )
+    a, _ = state_matrix(safe)
+    with np.errstate(all="ignore"):
+        return np.linalg.eigvals(a)
+
+
+def input_factors(input_csd: NDArray[np.complex128]) -> NDArray[np.complex128]:
+    """``L`` with ``S_u = L L^H``: (n_speeds, n_f, n_in, r), r the largest numerical rank."""
+    values, vectors = np.linalg.eigh(input_csd)
+    values = np.clip(values, 0.0, None)
+    top = values.max(axis=-1, keepdims=True)
+    significant = values > 1e-12 * np.maximum(top, 1e-300)
+    rank = max(int(significant.sum(axis=-1).max()), 1)
+    values, vectors = values[..., -rank:], vectors[..., -rank:]
+    return vectors * np.sqrt(values)[..., None, :]
+
+
+def output_psd(
+    matrices: Matrices,
+    outputs: Sequence[int],
+    f: Array,
+    factors: NDArray[np.complex128],
+) -> tuple[Array, Array, NDArray[np.bool_], list[str]]:
+    """Output auto-spectra of a batch of designs.
+
+    Parameters
+    ----------
+    matrices
+        The batch (already checked).
+    outputs
+        Indices of the outputs wanted.
+    f
+        Frequency grid [Hz], (n_f,).
+    factors
+        Input CSD factor from :func:`input_factors`, (n_speeds, n_f, n_in, r).
+
+    Returns
+    -------
+    psd
+        (n_designs, n_speeds, n_f, n_outputs) one-sided PSD [unit^2/Hz].
+    poles
+        (n_designs, 2n) complex poles [rad/s].
+    ok, reason
+        Updated failure flags.
+    """
+    ok = matrices.ok.copy()
+    reason = list(matrices.reason)
+    n_designs, n, _ = matrices.M.shape
+    n_in = matrices.Bd.shape[2]
+    out = list(outputs)
+    n_out = len(out)
+    omega = 2.0 * np.pi * f
+    jw = 1j * omega
+    psd = np.full((n_designs, factors.shape[0], f.size, n_out), np.nan)
+    poles_all = np.full((n_designs, 2 * n), np.nan + 0j)
+    safe = ok.copy()
+    if not np.any(safe):
+        return psd, poles_all.real, ok, reason
+    M = np.where(safe[:, None, None], matrices.M, np.eye(n))
+    sub = Matrices(
+        M,
+        matrices.C,
+        matrices.K,
+        matrices.Bd,
+        matrices.Bv,
+        matrices.Yd[:, out],
+        matrices.Yv[:, out],
+        matrices.Ya[:, out],
+        matrices.Dd[:, out],
+        matrices.Dv[:, out],
+        matrices.g,
+        ok,
+        reason,
+    )
+    a, m_inv = state_matrix(sub)
+    with np.errstate(all="ignore"):
+        poles, vectors = np.linalg.eig(a)
+    poles_all[:] = poles
+    unstable = np.any(poles.real >= -1e-9 * np.abs(poles), axis=1)
+    for d in np.flatnonzero(unstable & ok):
+        ok[d] = False
+        reason[d] = "unstable or free design: a pole has no negative real part"
+    try:
+        v_inv = np.linalg.inv(vectors)
+    except np.linalg.LinAlgError:
+        v_inv = np.stack([np.linalg.pinv(v) for v in vectors])
+    zeros_in = np.zeros((n_designs, n, n_in))
+    b_d = np.concatenate([zeros_in, m_inv @ sub.Bd], axis=1)
+    b_v = np.concatenate([zeros_in, m_inv @ sub.Bv], axis=1)
+    y_a = sub.Ya
+    c_y = np.concatenate([sub.Yd - y_a @ m_inv @ sub.K, sub.Yv - y_a @ m_inv @ sub.C], axis=2)
+    d_d = sub.Dd + y_a @ m_inv @ sub.Bd
+    d_v = sub.Dv + y_a @ m_inv @ sub.Bv
+    p = c_y @ vectors  # (D, n_out, 2n)
+    q = v_inv @ np.concatenate([b_d, b_v], axis=2)  # (D, 2n, 2 n_in)
+    # T[d, k, (o, i)] = P[d, o, k] Q[d, k, i]  for the displacement and velocity parts
+    t = (p.transpose(0, 2, 1)[:, :, :, None] * q[:, :, None, :]).reshape(
+        n_designs, 2 * n, n_out * 2 * n_in
+    )
+    probe = np.unique(np.linspace(0, f.size - 1, 4).astype(int))
+    h_probe = _direct(sub, omega[probe])  # (D, n_probe, n_out, n_in)
+    per_chunk = max(1, int(CHUNK_BYTES // (16 * f.size * max(2 * n, n_out * 2 * n_in))))
+    for start in range(0, n_designs, per_chunk):
+        stop = min(start + per_chunk, n_designs)
+        with np.errstate(all="ignore"):
+            r = 1.0 / (jw[None, :, None] - poles[start:stop, None, :])  # (d, F, 2n)
+            h2 = (r @ t[start:stop]).reshape(stop - start, f.size, n_out, 2, n_in)
+            h = (
+                h2[:, :, :, 0]
+                + jw[None, :, None, None] * h2[:, :, :, 1]
+                + d_d[start:stop, None]
+                + jw[None, :, None, None] * d_v[start:stop, None]
+            )
+        # check the modal evaluation against the direct solve at the probe frequencies
+        reference = h_probe[start:stop]
+        scale = np.maximum(np.abs(reference).max(axis=1, keepdims=True), 1e-300)
+        error = np.abs(h[:, probe] - reference) / scale
+        with np.errstate(invalid="ignore"):
+            worst = np.nanmax(np.where(np.isfinite(error), error, np.inf), axis=(1, 2, 3))
+        for local in np.flatnonzero(~(worst <= MODAL_CHECK_TOLERANCE)):
+            d = start + local
+            if ok[d]:
+                h[local] = _direct(_one(sub, d), omega)[0]
+        psd[start:stop] = _spectra(h, factors)
+    bad = ~np.all(np.isfinite(psd), axis=(1, 2, 3))
+    for d in np.flatnonzero(bad & ok):
+        ok[d] = False
+        reason[d] = "solver error: non-finite response (singular dynamic stiffness)"
+    psd[~ok] = np.nan
+    return psd, poles_all, ok, reason
+
+
+def _one(sub: Matrices, d: int) -> Matrices:
+    take = slice(d, d + 1)
+    return Matrices(
+        sub.M[take],
+        sub.C[take],
+        sub.K[take],
+        sub.Bd[take],
+        sub.Bv[take],
+        sub.Yd[take],
+        sub.Yv[take],
+        sub.Ya[take],
+        sub.Dd[take],
+        sub.Dv[take],
+        sub.g[take],
+        sub.ok[take],
+        sub.reason[d : d + 1],
+    )
+
+
+def _direct(sub: Matrices, omega: Array) -> NDArray[np.complex128]:
+    """Direct FRF of the outputs per unit input displacement, (D, n_f, n_out, n_in)."""
+    jw = (1j * omega)[None, :, None, None]
+    w2 = (omega**2)[None, :, None, None]
+    dynamic = sub.K[:, None] - w2 * sub.M[:, None] + jw * sub.C[:, None]
+    forcing = sub.Bd[:, None] + jw * sub.Bv[:, None]
+    with np.errstate(all="ignore"):
+        try:
+            x = np.linalg.solve(dynamic, forcing)
+        except np.linalg.LinAlgError:
+            x = np.full(forcing.shape, np.nan + 0j)
+    return (
+        (sub.Yd[:, None] - w2 * sub.Ya[:, None] + jw * sub.Yv[:, None]) @ x
+        + sub.Dd[:, None]
+        + jw * sub.Dv[:, None]
+    )
+
+
+def _spectra(h: NDArray[np.complex128], factors: NDArray[np.complex128]) -> Array:
+    """``sum_r |H L_r|^2``: (d, F, o, i) x (S, F, i, r) -> (d, S, F, o)."""
+    n_speeds, _, n_in, rank = factors.shape
+    result = np.zeros((h.shape[0], n_speeds, h.shape[1], h.shape[2]))
+    for s in range(n_speeds):
+        for r in range(rank):
+            column = factors[s, :, :, r]  # (F, i)
+            y = h[..., 0] * column[None, :, None, 0]
+            for i in range(1, n_in):
+                y += h[..., i] * column[None, :, None, i]
+            result[:, s] += y.real**2 + y.imag**2
+    return result
+
+
+def static_deflections(matrices: Matrices, rows: Sequence[int]) -> tuple[Array, list[str]]:
+    """Static value of displacement-like outputs `rows` under gravity, (D, n_rows) [m]."""
+    ok = matrices.ok
+    reason = list(matrices.reason)
+    n = matrices.K.shape[1]
+    K = np.where(ok[:, None, None], matrices.K, np.eye(n))
+    with np.errstate(all="ignore"):
+        try:
+            q = np.linalg.solve(K, matrices.g[..., None])[..., 0]
+        except np.linalg.LinAlgError:
+            q = np.stack(
+                [np.linalg.lstsq(k, g, rcond=None)[0] for k, g in zip(K, matrices.g, strict=True)]
+            )
+    values = np.einsum("dri,di->dr", matrices.Yd[:, list(rows)], q)
+    values[~ok] = np.nan
+    return values, reason
+
+
+def modes(matrices: Matrices, poles: NDArray[np.complex128], dofs: int) -> tuple[Array, Array]:
+    """Natural frequencies [Hz] (ascending) and damping ratios of the oscillating poles.
+
+    Returns (D, n_modes) arrays padded with NaN, n_modes = number of DOFs.
+    """
+    n_designs = poles.shape[0]
+    freq = np.full((n_designs, dofs), np.nan)
+    zeta = np.full((n_designs, dofs), np.nan)
+    for d in range(n_designs):
+        lam = poles[d]
+        upper = lam[lam.imag > 1e-9 * np.maximum(np.abs(lam), 1.0)]
+        order = np.argsort(np.abs(upper))
+        upper = upper[order]
+        count = min(upper.size, dofs)
+        freq[d, :count] = np.abs(upper[:count]) / (2 * np.pi)
+        zeta[d, :count] = -upper[:count].real / np.abs(upper[:count])
+    return freq, zeta
+
+
+def dominant_mode_frequency(matrices: Matrices, dof: int) -> Array:
+    """Frequency [Hz] of the undamped mode with the largest mass-weighted share in `dof`.
+
+    Undamped modes: ``K phi = omega^2 M phi`` (batched generalised symmetric eigenproblem
+    through a Cholesky factor of M).
+    """
+    ok = matrices.ok
+    n = matrices.M.shape[1]
+    M = np.where(ok[:, None, None], matrices.M, np.eye(n))
+    K = np.where(ok[:, None, None], matrices.K, np.eye(n))
+    lower = np.linalg.cholesky(M)
+    l_inv = np.linalg.inv(lower)
+    symmetric = l_inv @ K @ l_inv.transpose(0, 2, 1)
+    values, vectors = np.linalg.eigh(symmetric)
+    shapes = l_inv.transpose(0, 2, 1) @ vectors  # M-orthonormal mode shapes
+    share = shapes[:, dof, :] * (M[:, dof, :, None] * shapes).sum(axis=1)
+    pick = np.argmax(np.abs(share), axis=1)
+    omega2 = np.clip(np.take_along_axis(values, pick[:, None], axis=1)[:, 0], 0.0, None)
+    result = np.sqrt(omega2) / (2 * np.pi)
+    result[~ok] = np.nan
+    return result

@@ -1,0 +1,324 @@
+"""Responses of a design study and the evaluator that computes them for batches of designs.
+
+Spectral responses (one value per load case and speed, columns ``name@case/40kmh``):
+
+``weighted_rms``
+    ISO 2631-1 frequency-weighted r.m.s. at a measuring position's axis, the weighting from
+    the position's kind (``position``, ``axis``; optional ``band``). [m/s^2]
+``band_rms``
+    r.m.s. of a channel in a band (``channel``, ``band = [3, 8]``; optional ``weighting``).
+``rms``
+    r.m.s. of any output channel (``channel``; optional ``weighting``, ``band``).
+``vdv``
+    VDV estimate of Gaussian vibration ``3^(1/4) a_w T^(1/4)`` (``position``, ``axis``,
+    ``duration``). [m/s^1.75]
+``overall``
+    Overall weighted value ``[sum (k a_w)^2]^(1/2)`` over position axes with factors the user
+    gives (``terms = {"driver_seat.z" = 1.0, "driver_back.z" = 0.4, "driver_back.x" = 0.8}``,
+    the truck seed's driver index). [m/s^2]
+``travel``
+    r.m.s. of an element's dynamic deflection (``element``). [m]
+``tyre_load``
+    r.m.s. of an element's dynamic force (``element``), divided by its static force with
+    ``relative = true`` (dynamic load coefficient). [N] or [-]
+
+Design responses (one value per design):
+
+``frequency``
+    Natural frequency [Hz] of a mode: ``mode = 1`` (ascending, damped) or
+    ``dominant = "seat.z"`` (undamped mode with the largest mass-weighted share of a DOF).
+``static_deflection``
+    Magnitude of an element's static deflection under gravity (``element``). [m]
+``partial_frequency``
+    ``sqrt(g / delta_static) / (2 pi)`` of an element (the truck seed's suspension
+    partial frequencies). [Hz]
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ridecomfort.errors import ModelError, unknown
+from ridecomfort.study import kernel
+
+Array = NDArray[np.float64]
+
+SPECTRAL_KINDS = ("weighted_rms", "band_rms", "rms", "vdv", "overall", "travel", "tyre_load")
+DESIGN_KINDS = ("frequency", "static_deflection", "partial_frequency")
+KINDS = SPECTRAL_KINDS + DESIGN_KINDS
+REDUCTIONS = ("max", "mean", "min", "rms")
+
+
+@dataclass(frozen=True)
+class Term:
+    """One mean-square integral: output channel, weighting, band and factor."""
+
+    channel: str
+    weighting: str | None
+    band: tuple[float, float] | None
+    factor: float = 1.0
+
+
+@dataclass(frozen=True)
+class Response:
+    """A response definition (see the module notes for the kinds and their keys)."""
+
+    name: str
+    kind: str
+    terms: tuple[Term, ...] = ()
+    element: str | None = None
+    relative: bool = False
+    duration: float | None = None
+    mode: int | None = None
+    dominant: str | None = None
+    unit: str = ""
+
+    @property
+    def spectral(self) -> bool:
+        return self.kind in SPECTRAL_KINDS
+
+
+@dataclass(frozen=True)
+class LoadCase:
+    """A road and the speeds it is driven at.
+
+    Attributes
+    ----------
+    name
+        Load case name.
+    excitation
+        A random excitation with ``cross_spectral_density`` (``rc.excitation.ISO8608``).
+    speeds
+        Speeds [m/s].
+    """
+
+    name: str
+    excitation: object
+    speeds: tuple[float, ...]
+
+    def labels(self) -> list[str]:
+        return [f"{self.name}/{speed * 3.6:g}kmh" for speed in self.speeds]
+
+
+@dataclass(frozen=True)
+class Goal:
+    """An objective or a constraint on a response, reduced over load cases and speeds.
+
+    Attributes
+    ----------
+    response
+        Response name.
+    reduce
+        ``max`` (default), ``mean``, ``min`` or ``rms`` over its columns, or one column label
+        (``"B/50kmh"``).
+    sense
+        ``minimize`` or ``maximize`` (objectives).
+    lower, upper
+        Bounds (constraints), SI; ``None`` where open.
+    """
+
+    response: str
+    reduce: str = "max"
+    sense: str = "minimize"
+    lower: float | None = None
+    upper: float | None = None
+
+    @property
+    def label(self) -> str:
+        return f"{self.reduce}({self.response})"
+
+
+@dataclass
+class BatchResult:
+    """Responses of a batch of designs.
+
+    Attributes
+    ----------
+    values
+        (n_designs, n_columns), NaN where a design failed.
+    ok
+        (n_designs,) success flags.
+    reason
+        Failure reason per design ("" when ok).
+    """
+
+    values: Array
+    ok: NDArray[np.bool_]
+    reason: list[str]
+
+
+@dataclass
+class Evaluator:
+    """Computes every response column of a study for batches of designs.
+
+    Parameters
+    ----------
+    batched
+        :class:`ridecomfort.study.kernel.BatchedModel` of the model and varied parameters.
+    space
+        :class:`ridecomfort.study.space.DesignSpace`.
+    responses
+        Response definitions.
+    cases
+        Load cases.
+    f
+        Frequency grid [Hz] used for every design.
+    """
+
+    batched: kernel.BatchedModel
+    space: object
+    responses: Sequence[Response]
+    cases: Sequence[LoadCase]
+    f: Array
+    columns: list[str] = field(init=False)
+
+    def __post_init__(self) -> None:
+        from ridecomfort.evaluate.iso2631 import rms_from_psd
+        from ridecomfort.solve.spectral import excitation_inputs
+
+        system = self.batched.system
+        self.columns = []
+        self._slices: dict[str, slice] = {}
+        for response in self.responses:
+            start = len(self.columns)
+            if response.spectral:
+                for case in self.cases:
+                    self.columns.extend(f"{response.name}@{label}" for label in case.labels())
+            else:
+                self.columns.append(response.name)
+            self._slices[response.name] = slice(start, len(self.columns))
+        channels: list[str] = []
+        quadratures: dict[tuple, int] = {}
+        static_rows: list[str] = []
+        for response in self.responses:
+            for term in response.terms:
+                if term.channel not in channels:
+                    channels.append(term.channel)
+                key = (term.weighting, term.band)
+                if key not in quadratures:
+                    quadratures[key] = len(quadratures)
+            if response.kind in ("static_deflection", "partial_frequency"):
+                static_rows.append(f"{response.element}.deflection")
+            if response.kind == "tyre_load" and response.relative:
+                static_rows.append(f"{response.element}.force")
+        self._channels = channels
+        self._channel_index = system.output_indices(channels) if channels else []
+        self._static_names = list(dict.fromkeys(static_rows))
+        self._static_index = system.output_indices(self._static_names)
+        # quadrature vectors q: mean square = PSD @ q, exactly rms_from_psd squared
+        identity = np.eye(self.f.size)
+        self._quadrature = np.empty((self.f.size, max(len(quadratures), 1)))
+        self._quadrature_of = quadratures
+        for (weighting, band), column in quadratures.items():
+            self._quadrature[:, column] = rms_from_psd(self.f, identity, weighting, band) ** 2
+        inputs = excitation_inputs(system)
+        self._factors = []
+        for case in self.cases:
+            csd = case.excitation.cross_spectral_density(inputs, np.array(case.speeds), self.f)
+            self._factors.append(kernel.input_factors(np.asarray(csd)))
+        self._dofs = list(system.dofs)
+
+    def slice(self, response: str) -> slice:
+        return self._slices[response]
+
+    def evaluate(self, X: Array) -> BatchResult:
+        """Every response column for designs `X` (n_designs, n_variables)."""
+        X = self.space.check(X)
+        theta = self.space.parameter_values(X)
+        matrices = self.batched.matrices(theta)
+        kernel.check_physical(matrices)
+        values = np.full((X.shape[0], len(self.columns)), np.nan)
+        ok = matrices.ok.copy()
+        reason = list(matrices.reason)
+        spectra = []
+        poles = None
+        for factors in self._factors:
+            psd, poles, ok_case, reason_case = kernel.output_psd(
+                matrices, self._channel_index, self.f, factors
+            )
+            for d in np.flatnonzero(ok & ~ok_case):
+                ok[d] = False
+                reason[d] = reason_case[d]
+            # mean squares per (channel, quadrature): (D, S, n_channels, n_q)
+            spectra.append(np.einsum("dsfc,fq->dscq", psd, self._quadrature))
+        static = None
+        if self._static_names:
+            static, _ = kernel.static_deflections(matrices, self._static_index)
+        for response in self.responses:
+            target = self._slices[response.name]
+            if response.spectral:
+                parts = []
+                for ms in spectra:
+
+                    def term_ms(term, ms=ms):
+                        c = self._channels.index(term.channel)
+                        q = self._quadrature_of[(term.weighting, term.band)]
+                        return ms[:, :, c, q]
+
+                    if response.kind == "overall":
+                        total = sum(term.factor**2 * term_ms(term) for term in response.terms)
+                        value = np.sqrt(total)
+                    else:
+                        value = np.sqrt(term_ms(response.terms[0]))
+                    if response.kind == "vdv":
+                        value = 3.0**0.25 * value * response.duration**0.25
+                    if response.kind == "tyre_load" and response.relative:
+                        row = self._static_names.index(f"{response.element}.force")
+                        value = value / np.abs(static[:, row])[:, None]
+                    parts.append(value)
+                values[:, target] = np.concatenate(parts, axis=1)
+            elif response.kind == "frequency":
+                if response.dominant is not None:
+                    dof = self._dofs.index(response.dominant)
+                    values[:, target.start] = kernel.dominant_mode_frequency(matrices, dof)
+                else:
+                    if poles is None:
+                        poles = kernel.poles(matrices)
+                    freq, _ = kernel.modes(matrices, poles, len(self._dofs))
+                    values[:, target.start] = freq[:, response.mode - 1]
+            else:
+                row = self._static_names.index(f"{response.element}.deflection")
+                deflection = np.abs(static[:, row])
+                if response.kind == "static_deflection":
+                    values[:, target.start] = deflection
+                else:
+                    gravity = self.batched.model.spec.gravity
+                    with np.errstate(divide="ignore"):
+                        values[:, target.start] = np.sqrt(gravity / deflection) / (2 * math.pi)
+        values[~ok] = np.nan
+        bad = ok & ~np.all(np.isfinite(values), axis=1)
+        for d in np.flatnonzero(bad):
+            ok[d] = False
+            reason[d] = "non-finite response value"
+        return BatchResult(values, ok, reason)
+
+    def reduce(self, values: Array, goal: Goal) -> Array:
+        """Reduce a response's columns of `values` (n_designs, n_columns) for a goal."""
+        part = values[:, self._slices[goal.response]]
+        if goal.reduce == "max":
+            return part.max(axis=1)
+        if goal.reduce == "mean":
+            return part.mean(axis=1)
+        if goal.reduce == "min":
+            return part.min(axis=1)
+        if goal.reduce == "rms":
+            return np.sqrt(np.mean(part**2, axis=1))
+        column = f"{goal.response}@{goal.reduce}"
+        return values[:, self.columns.index(column)]
+
+    def reductions_valid(self, response: str) -> list[str]:
+        cols = self.columns[self._slices[response]]
+        return list(REDUCTIONS) + [c.split("@", 1)[1] for c in cols if "@" in c]
+
+
+def check_channel(system, channel: str, source: str, field_name: str) -> None:
+    """ModelError naming the study file and field when `channel` is not an output."""
+    if channel not in system.outputs:
+        raise ModelError(
+            unknown("output channel", channel, system.outputs), source=source, field=field_name
+        )
