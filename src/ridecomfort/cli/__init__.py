@@ -13,7 +13,7 @@ import sys
 from ridecomfort.errors import ModelError
 
 #: sub-command modules, in the order ``ridecomfort --help`` lists them
-COMMANDS = ("models", "modes", "frf", "comfort", "simulate", "rate", "road", "describe")
+COMMANDS = ("models", "modes", "frf", "comfort", "simulate", "rate", "road", "describe", "study")
 
 
 def build_parser() -> argparse.ArgumentParser:
