@@ -55,8 +55,9 @@ def ivp_runner(system, events, method, rtol):
         u, du = road(time_s)
         delta = rows @ q + input_rows @ u
         rate = rows @ v + input_rows @ du
-        law = np.array([force.law.scalar(d, r)[0] for force, d, r in zip(laws, delta, rate,
-                                                                             strict=True)])
+        law = np.array(
+            [force.law.scalar(d, r)[0] for force, d, r in zip(laws, delta, rate, strict=True)]
+        )
         force = system.input_stiffness @ u + system.input_damping @ du
         force = force - system.C @ v - system.K @ q - rows.T @ law
         return mass_inverse @ force
@@ -66,12 +67,20 @@ def ivp_runner(system, events, method, rtol):
 
     def run(t_eval):
         solution = scipy.integrate.solve_ivp(
-            rhs, (0.0, DURATION), np.zeros(2 * n), method=method, t_eval=t_eval, rtol=rtol,
-            atol=rtol * 1e-3, max_step=MAX_STEP,
+            rhs,
+            (0.0, DURATION),
+            np.zeros(2 * n),
+            method=method,
+            t_eval=t_eval,
+            rtol=rtol,
+            atol=rtol * 1e-3,
+            max_step=MAX_STEP,
         )
         accelerations = np.array(
-            [acceleration(time_s, state) for time_s, state in zip(solution.t, solution.y.T,
-                                                                 strict=True)]
+            [
+                acceleration(time_s, state)
+                for time_s, state in zip(solution.t, solution.y.T, strict=True)
+            ]
         ).T
         return system.output_acceleration[out] @ accelerations
 
@@ -94,17 +103,26 @@ def main() -> None:
         scale = np.abs(reference).max()
         rows = []
         for fs in (1000.0, 2000.0, 5000.0, 10000.0):
-            elapsed, response = timed(lambda fs=fs: rc.simulate(
-                system, events, speed=SPEED, duration=DURATION - 1e-9, fs=fs,
-                outputs=[CHANNEL], scheme="newmark"))
+            elapsed, response = timed(
+                lambda fs=fs: rc.simulate(
+                    system,
+                    events,
+                    speed=SPEED,
+                    duration=DURATION - 1e-9,
+                    fs=fs,
+                    outputs=[CHANNEL],
+                    scheme="newmark",
+                )
+            )
             every = int(round(fs / 1000.0))
             ours = response[CHANNEL][::every][: t_eval.size]
             error = np.abs(ours - reference[: ours.size]).max() / scale
             rows.append(("ridecomfort newmark", f"fs {fs:g} Hz", elapsed, error))
         for method in ("Radau", "LSODA"):
             for rtol in (1e-4, 1e-6, 1e-8):
-                elapsed, theirs = timed(lambda m=method, r=rtol: ivp_runner(
-                    system, events, m, r)(t_eval))
+                elapsed, theirs = timed(
+                    lambda m=method, r=rtol: ivp_runner(system, events, m, r)(t_eval)
+                )
                 error = np.abs(theirs - reference).max() / scale
                 rows.append((f"solve_ivp {method}", f"rtol {rtol:g}", elapsed, error))
     print(f"\n{'solver':22s} {'setting':14s} {'time [s]':>9s} {'max error / peak':>17s}")
@@ -117,8 +135,10 @@ def main() -> None:
         rivals = [row for row in theirs if row[3] <= error]
         if rivals:
             best = min(rivals, key=lambda row: row[2])
-            print(f"  ridecomfort {setting:12s} error {error:.1e}: {elapsed:.3f} s vs "
-                  f"{best[0]} {best[1]} {best[2]:.3f} s -> ratio {best[2] / elapsed:.1f}x")
+            print(
+                f"  ridecomfort {setting:12s} error {error:.1e}: {elapsed:.3f} s vs "
+                f"{best[0]} {best[1]} {best[2]:.3f} s -> ratio {best[2] / elapsed:.1f}x"
+            )
         else:
             print(f"  ridecomfort {setting:12s} error {error:.1e}: no solve_ivp run as accurate")
 

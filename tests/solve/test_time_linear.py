@@ -167,3 +167,24 @@ def test_excitation_missing_a_model_input_names_both_sides():
     t = np.arange(0, 1.0, 1e-3)
     with pytest.raises(rc.ModelError, match=r"model needs \['front', 'rear'\].*missing: front"):
         rc.simulate(system, signals(t, np.zeros_like(t)))
+
+
+def test_compiled_and_scipy_modal_recursions_agree(monkeypatch):
+    pytest.importorskip("numba")
+    from ridecomfort.solve import _newmark_kernel
+
+    system = rc.load_model("half_car_example").assemble()
+    road = rc.excitation.ISO8608("C")
+    outputs = ["body.pitch.acc", "front_tyre.force"]
+    compiled = rc.simulate(
+        system, road, speed=15.0, duration=10.0, fs=500.0, seed=5, outputs=outputs
+    )
+    monkeypatch.setenv("RIDECOMFORT_DISABLE_NUMBA", "1")
+    _newmark_kernel.available.cache_clear()
+    try:
+        plain = rc.simulate(system, compiled.inputs, outputs=outputs)
+    finally:
+        monkeypatch.delenv("RIDECOMFORT_DISABLE_NUMBA")
+        _newmark_kernel.available.cache_clear()
+    scale = np.abs(plain.values).max(axis=1, keepdims=True)
+    np.testing.assert_allclose(compiled.values / scale, plain.values / scale, atol=1e-11)

@@ -1,5 +1,5 @@
-"""The Newmark/HHT step loop compiled with numba (optional dependency, ``pip install
-ridecomfort[fast]``).
+"""Compiled inner loops (numba, optional dependency: ``pip install ridecomfort[fast]``): the
+Newmark/HHT step loop of the nonlinear solver and the modal recursion of the linear one.
 
 Same algorithm as the pure-Python loop in :mod:`ridecomfort.solve.time_nonlinear`, line for
 line, on arrays; the force laws are the one implementation in
@@ -10,6 +10,7 @@ environment pays the compilation (a few seconds).
 
 from __future__ import annotations
 
+import os
 from functools import lru_cache
 
 import numpy as np
@@ -17,6 +18,10 @@ import numpy as np
 
 @lru_cache(maxsize=1)
 def available() -> bool:
+    """numba importable and not disabled by the environment variable
+    ``RIDECOMFORT_DISABLE_NUMBA=1`` (to compare or debug the numpy paths)."""
+    if os.environ.get("RIDECOMFORT_DISABLE_NUMBA", "") not in ("", "0"):
+        return False
     try:
         import numba  # noqa: F401
     except ImportError:
@@ -263,6 +268,36 @@ def compiled_loop():
         return q, v, a, history, -1
 
     return loop
+
+
+@lru_cache(maxsize=1)
+def compiled_modal_filter():
+    """Jitted modal recursion for the exact linear solver (time_linear.py):
+    ``z_{k+1} = lambda z_k + S w_k + E w_{k+1}``, ``y_{k} = Re(P z_k)``, from ``z_0 = 0``."""
+    import numba
+
+    @numba.njit(cache=True)
+    def modal_filter(eigenvalues, start, end, w, projection):
+        n_modes, n_inputs = start.shape
+        n_outputs = projection.shape[0]
+        n_t = w.shape[1]
+        y = np.zeros((n_outputs, n_t))
+        z = np.zeros(n_modes, dtype=np.complex128)
+        for k in range(n_t - 1):
+            for j in range(n_modes):
+                g = 0j
+                for i in range(n_inputs):
+                    g += start[j, i] * w[i, k] + end[j, i] * w[i, k + 1]
+                z[j] = eigenvalues[j] * z[j] + g
+            for o in range(n_outputs):
+                total = 0.0
+                for j in range(n_modes):
+                    value = projection[o, j] * z[j]
+                    total += value.real
+                y[o, k + 1] = total
+        return y
+
+    return modal_filter
 
 
 def encode_laws(laws) -> tuple:

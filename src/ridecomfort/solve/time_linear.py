@@ -15,10 +15,11 @@ the sampled input, at any time step: a mode above the Nyquist frequency is still
 exactly, but its samples alias, which is warned about.
 
 Speed: ``Phi`` is diagonalised once, ``Phi = V Lambda V^{-1}``; each modal coordinate then
-obeys ``z_{k+1} = lambda z_k + g_k``, a first-order recursion run by
-``scipy.signal.lfilter`` in compiled code, one call per mode, instead of a Python loop over
-samples. A defective or ill-conditioned ``Phi`` (rigid-body modes) falls back to the plain
-recursion, with BLAS threads capped to one (threadpoolctl), which is faster for small
+obeys ``z_{k+1} = lambda z_k + g_k``, a first-order recursion: with numba installed
+(``ridecomfort[fast]``) one compiled loop advances all modes and accumulates the outputs;
+without it ``scipy.signal.lfilter`` runs it in compiled code, one call per mode. Either way
+there is no Python loop over samples. A defective or ill-conditioned ``Phi`` (rigid-body
+modes) falls back to the plain recursion, with BLAS threads capped to one (threadpoolctl), which is faster for small
 matrices on this kind of machine.
 """
 
@@ -127,11 +128,26 @@ def _modal_outputs(phi, gamma_start, gamma_end, w, c_matrix) -> NDArray[np.float
     keep = np.flatnonzero(real | (eigenvalues.imag > 0))
     weight = np.where(real[keep], 1.0, 2.0)
     inverse = np.linalg.inv(vectors)[keep]
-    forcing = (inverse @ gamma_start) @ w[:, :-1] + (inverse @ gamma_end) @ w[:, 1:]
+    projection = (c_matrix @ vectors[:, keep]) * weight
+    start, end = inverse @ gamma_start, inverse @ gamma_end
+    from ridecomfort.solve import _newmark_kernel
+
+    if _newmark_kernel.available():
+        # compiled: all modes advance together, outputs accumulate as they go
+        return _newmark_kernel.compiled_modal_filter()(
+            np.ascontiguousarray(eigenvalues[keep]),
+            np.ascontiguousarray(start),
+            np.ascontiguousarray(end),
+            np.ascontiguousarray(w),
+            np.ascontiguousarray(projection),
+        )
+    # numpy/scipy: one first-order filter per mode; the forcing by real matrix products
+    stacked = np.hstack([start, end])
+    samples = np.vstack([w[:, :-1], w[:, 1:]])
+    forcing = stacked.real @ samples + 1j * (stacked.imag @ samples)
     modal = np.zeros((keep.size, w.shape[1]), dtype=complex)
     for row, index in enumerate(keep):
         modal[row, 1:] = scipy.signal.lfilter([1.0], [1.0, -eigenvalues[index]], forcing[row])
-    projection = (c_matrix @ vectors[:, keep]) * weight
     return projection.real @ modal.real - projection.imag @ modal.imag
 
 
