@@ -19,8 +19,8 @@ obeys ``z_{k+1} = lambda z_k + g_k``, a first-order recursion: with numba instal
 (``ridecomfort[fast]``) one compiled loop advances all modes and accumulates the outputs;
 without it ``scipy.signal.lfilter`` runs it in compiled code, one call per mode. Either way
 there is no Python loop over samples. A defective or ill-conditioned ``Phi`` (rigid-body
-modes) falls back to the plain recursion, with BLAS threads capped to one (threadpoolctl), which is faster for small
-matrices on this kind of machine.
+modes) falls back to the plain recursion. BLAS threads are capped to one (threadpoolctl):
+for these small matrices that is faster on a 2-core machine.
 """
 
 from __future__ import annotations
