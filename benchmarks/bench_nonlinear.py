@@ -101,6 +101,12 @@ def main() -> None:
         print("reference: Radau, rtol 1e-10 (not timed) ...")
         reference = ivp_runner(system, events, "Radau", 1e-10)(t_eval)
         scale = np.abs(reference).max()
+        compile_time, _ = timed(
+            lambda: rc.simulate(
+                system, events, speed=SPEED, duration=0.1, fs=1000.0, scheme="newmark"
+            )
+        )
+        print(f"first call (numba compilation, cached on disk afterwards): {compile_time:.2f} s")
         rows = []
         for fs in (1000.0, 2000.0, 5000.0, 10000.0):
             elapsed, response = timed(
@@ -119,7 +125,7 @@ def main() -> None:
             error = np.abs(ours - reference[: ours.size]).max() / scale
             rows.append(("ridecomfort newmark", f"fs {fs:g} Hz", elapsed, error))
         for method in ("Radau", "LSODA"):
-            for rtol in (1e-4, 1e-6, 1e-8):
+            for rtol in (1e-3, 1e-4, 1e-5, 1e-6, 1e-8):
                 elapsed, theirs = timed(
                     lambda m=method, r=rtol: ivp_runner(system, events, m, r)(t_eval)
                 )
