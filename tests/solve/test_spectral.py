@@ -152,3 +152,15 @@ def test_seed_random_road_rms_is_not_reproduced_by_iso8608():
     system = rc.load_model("quarter_truck_4dof").assemble()
     seat = rc.random_response(system, rc.excitation.ISO8608("C"), 12.5).rms("seat.z.acc")
     assert abs(seat / 1.172 - 1) > 0.2
+
+
+def test_speed_outside_the_model_validity_is_refused():
+    document = rc.load_model("quarter_truck_4dof").document
+    document["speed_range"] = ["10 km/h", "60 km/h"]
+    system = Model(document).assemble()
+    road = rc.excitation.ISO8608("C")
+    with pytest.raises(rc.ModelError, match="80 km/h is outside the model's validity 10-60"):
+        rc.random_response(system, road, [30 / 3.6, 80 / 3.6])
+    with pytest.raises(rc.ModelError, match="outside the model's validity"):
+        rc.simulate(system, road, speed=70 / 3.6, duration=1.0, fs=200.0, seed=0)
+    assert rc.random_response(system, road, 50 / 3.6).rms("seat.z.acc") > 0

@@ -231,6 +231,7 @@ def assemble(spec: ModelSpec) -> LinearSystem:
         nonlinear=tuple(nonlinear),
         frequency_dependent=tuple(dependent),
         transfer_outputs=dict(spec.transfer_outputs),
+        speed_range=spec.speed_range,
         positions={
             position.name: (position.kind, position.axes) for position in spec.positions.values()
         },

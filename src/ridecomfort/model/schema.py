@@ -52,6 +52,7 @@ TOP_LEVEL_KEYS = (
     "occupants",
     "transfer_outputs",
     "sources",
+    "speed_range",
 )
 BODY_KEYS = (
     "mass",
@@ -193,6 +194,8 @@ class ModelSpec:
     frequency_dependent: Mapping[str, object] = field(default_factory=dict)
     #: output name -> measured transfer function applied to another output
     transfer_outputs: Mapping[str, object] = field(default_factory=dict)
+    #: (lowest, highest) speed [m/s] the model is valid for; solvers refuse others
+    speed_range: tuple[float, float] = (0.0, float("inf"))
 
 
 def _names(reader: Reader, document: dict, section: str) -> dict:
@@ -743,7 +746,9 @@ def parse_model(document: Mapping, source: str = "<model>") -> ModelSpec:
         for entry, table in generated["positions"].items()
     }
     frequency_dependent, transfer_outputs = collect(reader, document, elements)
+    speed_range = _speed_range(reader, document)
     return ModelSpec(
+        speed_range=speed_range,
         name=name,
         description=description,
         source=origin,
@@ -778,6 +783,26 @@ def _check_joints(reader: Reader, bodies: Mapping[str, Body]) -> None:
                 )
             seen.append(parent)
             current = bodies[parent]
+
+
+def _speed_range(reader: Reader, document: Mapping) -> tuple[float, float]:
+    """``speed_range = ["20 km/h", "160 km/h"]``: where the model's values hold (a
+    linearisation, a contact model...); the solvers refuse speeds outside it."""
+    raw = document.get("speed_range")
+    if raw is None:
+        return (0.0, float("inf"))
+    if not isinstance(raw, list) or len(raw) != 2:
+        raise reader.error("speed_range", "expected [lowest, highest], e.g. ['0 km/h', '120 km/h']")
+    values = [
+        to_si(item, "speed", source=reader.source, field=f"speed_range[{i}]")
+        for i, item in enumerate(raw)
+    ]
+    if values[0] < 0:
+        raise reader.error("speed_range", f"speeds cannot be negative, got {raw!r}")
+    if not values[1] > values[0]:
+        raise reader.error("speed_range", f"needs lowest < highest, got {raw!r}")
+    document["speed_range"] = values
+    return (values[0], values[1])
 
 
 def _check_elements_act(

@@ -134,6 +134,20 @@ class LinearSystem:
     frequency_dependent: tuple = ()
     #: output name -> measured transfer function applied to another output (frequency domain)
     transfer_outputs: dict = field(default_factory=dict)
+    #: (lowest, highest) speed [m/s] the model is valid for (model file ``speed_range``)
+    speed_range: tuple[float, float] = (0.0, float("inf"))
+
+    def check_speed(self, speed) -> None:
+        """ModelError if any speed [m/s] lies outside the model's ``speed_range``."""
+        values = np.atleast_1d(np.asarray(speed, dtype=float))
+        low, high = self.speed_range
+        outside = values[(values < low) | (values > high)]
+        if outside.size:
+            raise ModelError(
+                f"speed {outside[0] * 3.6:.4g} km/h is outside the model's validity "
+                f"{low * 3.6:.4g}-{high * 3.6:.4g} km/h (speed_range in the model file)",
+                source=self.name,
+            )
 
     @property
     def is_linear(self) -> bool:

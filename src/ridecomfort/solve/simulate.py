@@ -93,7 +93,11 @@ def simulate(
     TimeResponse
         ``resp.t`` and ``resp["seat.z.acc"]``.
     """
+    if speed is not None and not hasattr(speed, "at_times"):  # a SpeedProfile is checked below
+        system.check_speed(speed)
     signals, displacement, velocity = input_signals(system, excitation, speed, duration, fs, seed)
+    if np.any(signals.speed > 0):
+        system.check_speed(signals.speed[signals.speed > 0])
     t = np.asarray(signals.t, dtype=float)
     if t.size < 2:
         raise ModelError("the excitation gave fewer than 2 samples: increase duration or fs")

@@ -244,6 +244,7 @@ def random_response(
     speeds = np.atleast_1d(np.asarray(speed, dtype=float))
     if speeds.ndim != 1 or not np.all(np.isfinite(speeds)) or np.any(speeds <= 0):
         raise ModelError(f"speed must be positive [m/s], got {speed!r}", field="speed")
+    system.check_speed(speeds)
     if not system.inputs:
         raise ModelError("the model has no inputs to excite", source=system.name)
     if outputs is None:
