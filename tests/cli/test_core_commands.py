@@ -122,3 +122,26 @@ def test_bad_model_file_names_the_file(capsys, tmp_path):
     status, _, err = run(capsys, "modes", str(path))
     assert status == 2
     assert "mine.toml: bodies.a: body is connected to nothing" in err
+
+
+def test_frf_pole_zero_map(capsys, tmp_path):
+    path = tmp_path / "pz.png"
+    status, _, _ = run(
+        capsys,
+        "frf",
+        "quarter_truck_4dof",
+        "--input",
+        "road",
+        "--output",
+        "seat.z.acc",
+        "--points",
+        "50",
+        "--pzmap",
+        str(path),
+    )
+    assert status == 0
+    assert path.read_bytes().startswith(b"\x89PNG")
+    status, _, err = run(
+        capsys, "frf", "half_car_example", "--output", "body.z.acc", "--pzmap", str(path)
+    )
+    assert status == 2 and "exactly one --input" in err

@@ -32,6 +32,9 @@ def register(subparsers) -> None:
     parser.add_argument("--points", type=int, default=2000, help="log-spaced frequencies")
     parser.add_argument("--plot", metavar="PNG", help="write a Bode plot (PNG, SVG or PDF)")
     parser.add_argument("--csv", metavar="CSV", help="write magnitude [dB] and phase [deg]")
+    parser.add_argument(
+        "--pzmap", metavar="PNG", help="pole-zero map of the path (one input, one output)"
+    )
     add_set_argument(parser)
     add_json_argument(parser)
     parser.set_defaults(run=run)
@@ -54,6 +57,17 @@ def run(args) -> int:
         from ridecomfort.report.plots import bode_plot
 
         bode_plot(frf, args.plot, title=model.name)
+    if args.pzmap:
+        if len(frf.outputs) != 1 or len(frf.inputs) != 1:
+            raise ModelError("--pzmap needs exactly one --input and one --output")
+        from ridecomfort.report.plots import pole_zero_plot
+
+        pole_zero_plot(
+            modal_analysis(system).poles,
+            transfer_zeros(system, frf.inputs[0], frf.outputs[0]),
+            args.pzmap,
+            title=f"{model.name}: {frf.outputs[0]} / {frf.inputs[0]}",
+        )
     summary = []
     for output in frf.outputs:
         for input_ in frf.inputs:
@@ -103,7 +117,7 @@ def run(args) -> int:
             for row in summary
         ],
     )
-    for path, label in ((args.plot, "plot"), (args.csv, "csv")):
+    for path, label in ((args.plot, "plot"), (args.csv, "csv"), (args.pzmap, "pole-zero map")):
         if path:
             print(f"{label}: {path}")
     return 0

@@ -89,3 +89,34 @@ def time_history_plot(response, path: str | Path, title: str | None = None) -> P
     figure.savefig(path, dpi=110)
     plt.close(figure)
     return path
+
+
+def pole_zero_plot(poles, zeros, path: str | Path, title: str | None = None) -> Path:
+    """Pole-zero map of one path [rad/s]: poles as crosses, zeros as circles (as the
+    quarter-truck seed's Fig. 19 shows them)."""
+    plt = _pyplot()
+    figure, axes = plt.subplots(figsize=(7, 5.5), constrained_layout=True)
+    poles, zeros = np.asarray(poles), np.asarray(zeros)
+    axes.scatter(poles.real, poles.imag, marker="x", s=60, color="tab:red", label="poles")
+    if zeros.size:
+        axes.scatter(
+            zeros.real,
+            zeros.imag,
+            marker="o",
+            s=50,
+            facecolors="none",
+            edgecolors="tab:blue",
+            label="zeros",
+        )
+    axes.axhline(0.0, color="0.6", linewidth=0.8)
+    axes.axvline(0.0, color="0.6", linewidth=0.8)
+    axes.set_xlabel("real part [1/s]")
+    axes.set_ylabel("imaginary part [rad/s]")
+    axes.grid(True, alpha=0.3)
+    axes.legend()
+    if title:
+        axes.set_title(title)
+    path = Path(path)
+    figure.savefig(path, dpi=120)
+    plt.close(figure)
+    return path
