@@ -13,7 +13,20 @@ import sys
 from ridecomfort.errors import ModelError
 
 #: sub-command modules, in the order ``ridecomfort --help`` lists them
-COMMANDS = ("models", "modes", "frf", "comfort", "simulate", "rate", "road", "describe", "study")
+COMMANDS = (
+    "models",
+    "modes",
+    "frf",
+    "comfort",
+    "simulate",
+    "rate",
+    "road",
+    "describe",
+    "study",
+    "validate",
+    "report",
+    "explore",
+)
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -1,0 +1,141 @@
+"""``ridecomfort validate``: in-process runs on simulated rig data of a bundled model."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+import ridecomfort as rc
+from ridecomfort.cli import main
+from tests.validate._rig import rig_record
+
+FS = 100.0
+
+
+@pytest.fixture(scope="module")
+def rig_csv(tmp_path_factory):
+    model = rc.load_model("half_car_example")
+    outputs = ["body.z.disp", "front_axle.z.disp"]
+    x, ys, _ = rig_record(
+        model, "front", outputs, fs=FS, duration=200.0, seed=7, output_noise=0.2, band=(0.2, 25.0)
+    )
+    path = tmp_path_factory.mktemp("rig") / "rig.csv"
+    t = np.arange(x.size) / FS
+    np.savetxt(
+        path,
+        np.column_stack([t, x, ys["body.z.disp"], ys["front_axle.z.disp"]]),
+        delimiter=",",
+        header="t,rig,body,wheel",
+        comments="",
+    )
+    return path
+
+
+def _run(capsys, *argv):
+    status = main(["validate", *argv])
+    captured = capsys.readouterr()
+    return status, captured.out, captured.err
+
+
+def test_compare_only_text(capsys, rig_csv):
+    status, out, _ = _run(
+        capsys,
+        "half_car_example",
+        "--measured",
+        str(rig_csv),
+        "--input",
+        "rig=front",
+        "--output",
+        "body=body.z.disp",
+        "--resolution",
+        "0.125",
+    )
+    assert status == 0
+    assert "body.z.disp / front" in out and "primary" in out and "secondary" in out
+
+
+def test_fit_json_recovers_suspension_stiffness(capsys, rig_csv, tmp_path):
+    truth = rc.load_model("half_car_example").parameters["front_suspension.k"]
+    status, out, err = _run(
+        capsys,
+        "half_car_example",
+        "--set",
+        f"front_suspension.k={0.7 * truth}",
+        "--measured",
+        str(rig_csv),
+        "--input",
+        "rig=front",
+        "--output",
+        "body=body.z.disp",
+        "--output",
+        "wheel=front_axle.z.disp",
+        "--resolution",
+        "0.125",
+        "--fit",
+        "front_suspension.k",
+        "--fit-band",
+        "0.5:15",
+        "--plot",
+        str(tmp_path / "overlay.png"),
+        "--json",
+    )
+    assert status == 0, err
+    result = json.loads(out)
+    (parameter,) = result["fit"]["parameters"]
+    low, high = parameter["interval"]
+    assert parameter["initial"] == pytest.approx(0.7 * truth)
+    assert low <= truth <= high
+    assert result["fit"]["residual_rms"] < result["fit"]["residual_rms_initial"]
+    assert [band["band"] for band in result["after"][0]["bands"]] == ["primary", "secondary"]
+    assert (tmp_path / "overlay.png").stat().st_size > 10_000
+
+
+@pytest.mark.parametrize(
+    "extra, message",
+    [
+        (["--output", "bdy=body.z.disp"], "unknown output channel 'bdy'"),
+        (["--output", "body=body.z.dsp"], "unknown model output 'body.z.dsp'"),
+        (
+            ["--output", "body=body.z.disp", "--resolution", "0.001"],
+            "too little data for a resolution of 0.001 Hz",
+        ),
+        (
+            ["--output", "body=body.z.disp", "--fit", "front_suspension.k,front_suspension.kk"],
+            "unknown parameter 'front_suspension.kk'",
+        ),
+        (
+            [
+                "--output",
+                "body=body.z.disp",
+                "--fit",
+                "body.mass,front_suspension.k",
+                "--bound",
+                "rear_tyre.k=1:2",
+            ],
+            "--bound given for rear_tyre.k",
+        ),
+    ],
+)
+def test_bad_input_is_one_line_and_status_2(capsys, rig_csv, extra, message):
+    status, _, err = _run(
+        capsys, "half_car_example", "--measured", str(rig_csv), "--input", "rig=front", *extra
+    )
+    assert status == 2
+    assert message in err
+    assert "Traceback" not in err
+
+
+def test_unknown_input_column(capsys, rig_csv):
+    status, _, err = _run(
+        capsys,
+        "half_car_example",
+        "--measured",
+        str(rig_csv),
+        "--input",
+        "rear_rig=rear",
+        "--output",
+        "body=body.z.disp",
+    )
+    assert status == 2 and "unknown input channel 'rear_rig'" in err
