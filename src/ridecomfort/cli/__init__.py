@@ -24,8 +24,6 @@ COMMANDS = (
     "describe",
     "study",
     "validate",
-    "report",
-    "explore",
 )
 
 
