@@ -43,7 +43,11 @@ Sweeps: the formulas above assume a stationary input. For a sine sweep, make eve
 segment one whole sweep (``segment_duration`` = the sweep period, ``window="boxcar"``,
 ``overlap=0``) and repeat the sweep: then ``n_d`` is the number of sweeps. Welch segments
 shorter than a single sweep see each frequency in one segment only, where the coherence
-is close to 1 whatever the noise, and the confidence it gives is meaningless.
+is close to 1 whatever the noise, and the confidence it gives is meaningless. The sweeps
+must make a periodic input (the displacement back at its start after each sweep, a
+settling sweep dropped first): a displacement that drifts from sweep to sweep adds a ramp
+whose leakage is the same in every segment, so it biases H at a coherence near 1
+(examples/identify_bushing.py showed ripples of several dB before this was done).
 
 Data files are the same text/.npy/.npz tables that ``ridecomfort rate`` reads
 (:mod:`ridecomfort.evaluate.measured`), but with the columns named by what they measure
