@@ -122,7 +122,7 @@ def test_friction_damper_against_solve_ivp():
             },
         }
     ).assemble()
-    signals = bump_signals(fs=5000.0)
+    signals = bump_signals(duration=1.0, fs=5000.0)
     ours = rc.simulate(system, signals, outputs=["mass.z.disp"], scheme="newmark")["mass.z.disp"]
 
     def law(q, v, u, du):
@@ -147,7 +147,7 @@ def test_bump_stop_against_solve_ivp():
         },
         damping=50.0,
     ).assemble()
-    signals = bump_signals(height=0.08, length=0.12, fs=5000.0)
+    signals = bump_signals(duration=1.0, height=0.08, length=0.12, fs=5000.0)
     ours = rc.simulate(system, signals, outputs=["mass.z.disp", "stop.force"], scheme="newmark")
     relative = ours["mass.z.disp"] - signals.displacement[0]
     assert relative.min() < -clearance  # the stop is reached
