@@ -108,3 +108,20 @@ def test_bad_input_one_line_exit_2(capsys, argv, words):
     assert status == 2
     assert words in err
     assert len(err.strip().splitlines()) == 1
+
+
+def test_comfort_plots_the_position_spectra(capsys, tmp_path):
+    path = tmp_path / "psd.png"
+    status, _, _ = run(
+        capsys,
+        "comfort",
+        "quarter_truck_4dof",
+        "--road",
+        "C",
+        "--speeds",
+        "30,60",
+        "--plot",
+        str(path),
+    )
+    assert status == 0
+    assert path.read_bytes().startswith(b"\x89PNG")

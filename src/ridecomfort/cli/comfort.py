@@ -6,6 +6,7 @@ from __future__ import annotations
 from ridecomfort.cli._common import add_json_argument, add_model_argument, add_set_argument, load
 from ridecomfort.cli._excitation import add_excitation_arguments, build_excitation, parse_speeds
 from ridecomfort.cli._output import print_json, print_table
+from ridecomfort.errors import ModelError
 from ridecomfort.units import to_si
 
 
@@ -33,6 +34,11 @@ def register(subparsers) -> None:
         action="store_true",
         help="spectral method on a nonlinear model: tangent at static equilibrium",
     )
+    parser.add_argument(
+        "--plot",
+        metavar="PNG",
+        help="spectral method: PSDs of every position's acceleration, ISO-weighted dashed",
+    )
     add_set_argument(parser)
     add_json_argument(parser)
     parser.set_defaults(run=run)
@@ -59,6 +65,22 @@ def run(args) -> int:
         seed=args.seed,
         linearise=args.linearise,
     )
+    if args.plot:
+        if method != "spectral":
+            raise ModelError("--plot draws spectra: use it with the spectral method")
+        from ridecomfort.evaluate.iso2631 import axis_entry
+        from ridecomfort.report.plots import psd_plot
+        from ridecomfort.solve.spectral import random_response
+
+        weightings = {
+            f"{name}.{axis}.acc": axis_entry(kind, axis).weighting
+            for name, (kind, axes) in system.positions.items()
+            for axis in axes
+        }
+        spectra = random_response(
+            system, excitation, speeds, outputs=list(weightings), linearise=args.linearise
+        )
+        psd_plot(spectra, list(weightings), args.plot, weightings, title=model.name)
     if args.json:
         print_json(result.to_dict())
         return 0
@@ -100,4 +122,6 @@ def run(args) -> int:
     print_table(header, table, digits=3)
     for note in result.notes:
         print(f"note: {note}")
+    if args.plot:
+        print(f"plot: {args.plot}")
     return 0

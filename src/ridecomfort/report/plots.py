@@ -120,3 +120,48 @@ def pole_zero_plot(poles, zeros, path: str | Path, title: str | None = None) -> 
     figure.savefig(path, dpi=120)
     plt.close(figure)
     return path
+
+
+def psd_plot(spectra, channels, path: str | Path, weightings=None, title: str | None = None):
+    """Output PSDs of a SpectralResponse, one panel per channel and a line per speed; with
+    `weightings` ({channel: "Wk"}) the ISO-weighted PSD is drawn dashed beside each."""
+    from ridecomfort.evaluate.iso8041 import weighting as analog_weighting
+
+    plt = _pyplot()
+    figure, axes_list = plt.subplots(
+        len(channels),
+        1,
+        sharex=True,
+        figsize=(8, 2.8 * len(channels) + 0.6),
+        constrained_layout=True,
+        squeeze=False,
+    )
+    speeds = np.atleast_1d(spectra.speeds)
+    for axes, channel in zip(axes_list[:, 0], channels, strict=True):
+        density = np.atleast_2d(spectra.psd(channel)).copy()
+        density[density <= 0] = np.nan  # outside the road's band: nothing to draw on log axes
+        name = (weightings or {}).get(channel)
+        factor = np.abs(analog_weighting(name, spectra.f)) ** 2 if name else None
+        for index, speed in enumerate(speeds):
+            (line,) = axes.loglog(
+                spectra.f, density[index], linewidth=1.0, label=f"{speed * 3.6:.0f} km/h"
+            )
+            if factor is not None:
+                axes.loglog(
+                    spectra.f,
+                    density[index] * factor,
+                    linestyle="--",
+                    linewidth=0.9,
+                    color=line.get_color(),
+                )
+        axes.set_ylabel("PSD [unit²/Hz]")
+        axes.set_title(channel + (f"  (dashed: {name}-weighted)" if name else ""), fontsize="small")
+        axes.grid(True, which="both", alpha=0.3)
+        axes.legend(fontsize="x-small", ncol=3)
+    axes_list[-1, 0].set_xlabel("frequency [Hz]")
+    if title:
+        figure.suptitle(title)
+    path = Path(path)
+    figure.savefig(path, dpi=110)
+    plt.close(figure)
+    return path
