@@ -2,24 +2,28 @@
 
 The seed (bev_choppiness_seat_thesis.txt) publishes no parameter values; the models' values
 are chosen (see the TOML files). These tests check trends and frequency regions only.
-Road: ISO 8608 class B at 50 km/h (tests/library/_road.py).
+Road: ``rc.excitation.ISO8608("B")`` at 50 km/h, through ``rc.random_response`` (one track:
+every input of these pitch-plane models is at y = 0, so the rear sees the front's road
+delayed by the wheelbase).
 """
 
 import numpy as np
 import pytest
 
 import ridecomfort as rc
-from tests.library._road import band_rms
 
 SPEED = 50 / 3.6  # m/s
 CHOPPINESS, SHAKE = (3.0, 8.0), (8.0, 20.0)  # Hz, seed sections 2.7 and 5.1
+ROAD = rc.excitation.ISO8608("B")
+SEAT = "driver_seat.z.acc"
 
 
 def seat_rms(model, band, **changes):
     if changes:
         base = model.parameters
         model = model.with_parameters({k: base[k] * v for k, v in changes.items()})
-    return band_rms(model.assemble(), "driver_seat.z.acc", SPEED, band)
+    spectra = rc.random_response(model.assemble(), ROAD, SPEED, outputs=[SEAT])
+    return spectra.rms(SEAT, band=band)
 
 
 @pytest.mark.parametrize("name", ["half_car_ice_8dof", "half_car_bev_9dof"])

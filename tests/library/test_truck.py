@@ -2,17 +2,22 @@
 
 The seed publishes the structure, the two chassis modal frequencies and the optimisation
 bounds, not the model's masses, stiffnesses or damping: those are chosen (TOML comments).
-Road: ISO 8608 class B, left and right tracks uncorrelated (tests/library/_road.py).
+Road: ``rc.excitation.ISO8608("B")`` through ``rc.random_response``; the inputs' y positions
+put the left and right wheels on two tracks, partly coherent by the ISO 8608 isotropic-surface
+model (the excitation's default; the seed only says "the left and right tracks are
+different"). Driver: ISO 2631-1 weightings of the occupant's positions (Wk seat z, Wd back z,
+Wc back x) and the seed's factors through ``rc.iso2631.overall_value``.
 """
 
 import numpy as np
 import pytest
 
 import ridecomfort as rc
-from tests.library._road import band_rms, left_right
 
 G = 9.80665
-BAND = (0.5, 80.0)  # Hz
+ROAD = rc.excitation.ISO8608("B")
+#: seed section 3.3: k_sz = 1.0, k_bz = 0.4, k_bx = 0.8
+DRIVER_FACTORS = {"driver_seat.z": 1.0, "driver_back.z": 0.4, "driver_back.x": 0.8}
 
 
 def variant(modes):
@@ -48,16 +53,33 @@ def test_partial_frequencies_and_static_deflections_inside_the_seeds_bounds():
 
 
 def carriage_rms(modes, speed_kmh, output="carriage_floor.z.acc"):
-    system = variant(modes).assemble()
-    return band_rms(system, output, speed_kmh / 3.6, BAND, tracks=left_right(system), points=4000)
+    spectra = rc.random_response(variant(modes).assemble(), ROAD, speed_kmh / 3.6, outputs=[output])
+    return spectra.rms(output)  # over the road's band: 0.011-2.83 cycles/m times the speed
+
+
+def driver_overall(system, speeds_kmh):
+    """Seed 3.3: a_v = sqrt((k_sz a_sz)^2 + (k_bz a_bz)^2 + (k_bx a_bx)^2) per speed."""
+    channels = {name: f"{name}.acc" for name in DRIVER_FACTORS}
+    spectra = rc.random_response(
+        system, ROAD, np.asarray(speeds_kmh) / 3.6, outputs=list(channels.values())
+    )
+    weighted = {}
+    for name, channel in channels.items():
+        position, axis = name.split(".")
+        weighting = rc.iso2631.axis_entry(system.positions[position][0], axis).weighting
+        weighted[name] = spectra.rms(channel, weighting=weighting)
+    return rc.iso2631.overall_value(weighted, DRIVER_FACTORS)
 
 
 @pytest.mark.xfail(
     strict=True,
+    raises=AssertionError,
     reason="not reproduced: with uniform free-free beam shapes at the seed's 28.71/35.45 Hz "
     "(the seed's FE shapes and modal masses are not published) the modes add response near "
     "their frequencies instead of suppressing the uppers; the seed's Table 1 reduction is "
-    "not obtained, and the model was not tuned to obtain it",
+    "not obtained (at 60 km/h on class B the carriage vertical r.m.s. goes 0.41, 0.41, "
+    "0.45 m/s^2 for 0, 1, 2 modes, with isotropic or uncorrelated tracks alike), and the "
+    "model was not tuned to obtain it",
 )
 def test_flexible_chassis_lowers_carriage_vertical_rms_after_table_1():
     """Seed 3.1 / Table 1 at 60 km/h: 15-DOF > 16-DOF > 17-DOF carriage vertical r.m.s."""
@@ -66,16 +88,7 @@ def test_flexible_chassis_lowers_carriage_vertical_rms_after_table_1():
 
 
 def test_driver_overall_weighted_rms_increases_with_speed():
-    """Seed 3.3 factors: a_v = sqrt((1.0 a_sz)^2 + (0.4 a_bz)^2 + (0.8 a_bx)^2), with the
-    ISO 2631-1 weightings Wk (seat z), Wd (back z) and Wc (back x). Seed Tables 3-4:
-    driver vibration at 40-80 km/h rises with speed."""
-    system = variant(2).assemble()
-    tracks = left_right(system)
-    values = []
-    for speed in (40.0, 60.0, 80.0):
-        v = speed / 3.6
-        a_sz = band_rms(system, "driver_seat.z.acc", v, BAND, tracks, "Wk")
-        a_bz = band_rms(system, "driver_back.z.acc", v, BAND, tracks, "Wd")
-        a_bx = band_rms(system, "driver_back.x.acc", v, BAND, tracks, "Wc")
-        values.append(np.sqrt(a_sz**2 + (0.4 * a_bz) ** 2 + (0.8 * a_bx) ** 2))
-    assert values[0] < values[1] < values[2]
+    """Seed 3.3 factors on the ISO 2631-1 weightings Wk (seat z), Wd (back z) and Wc
+    (back x). Seed Tables 3-4: driver vibration at 40-80 km/h rises with speed."""
+    values = driver_overall(variant(2).assemble(), [40.0, 60.0, 80.0])
+    assert np.all(np.diff(values) > 0)
