@@ -292,8 +292,12 @@ def _check_bounds(space: DesignSpace, model, source: str) -> None:
             try:
                 model.with_parameters(changes)
             except ModelError as error:
+                settings = ", ".join(
+                    f"{name} = {number:g} {model.parameter_unit(name)}"
+                    for name, number in changes.items()
+                )
                 raise ModelError(
-                    f"the {label} bound gives an invalid model: {error.reason}",
+                    f"the {label} bound gives an invalid model ({settings}): {error.reason}",
                     source=source,
                     field=f"variables.{variable.name}",
                 ) from None

@@ -506,24 +506,28 @@ def modes(matrices: Matrices, poles: NDArray[np.complex128], dofs: int) -> tuple
     return freq, zeta
 
 
-def dominant_mode_frequency(matrices: Matrices, dof: int) -> Array:
-    """Frequency [Hz] of the undamped mode with the largest mass-weighted share in `dof`.
-
-    Undamped modes: ``K phi = omega^2 M phi`` (batched generalised symmetric eigenproblem
-    through a Cholesky factor of M).
-    """
+def undamped_modes(matrices: Matrices) -> tuple[Array, Array]:
+    """Undamped natural frequencies [Hz], ascending (n_designs, n), and M-orthonormal mode
+    shapes (n_designs, n, n) of ``K phi = omega^2 M phi`` (as :func:`rc.modal_analysis`),
+    batched through a Cholesky factor of M."""
     ok = matrices.ok
     n = matrices.M.shape[1]
     M = np.where(ok[:, None, None], matrices.M, np.eye(n))
     K = np.where(ok[:, None, None], matrices.K, np.eye(n))
-    lower = np.linalg.cholesky(M)
-    l_inv = np.linalg.inv(lower)
-    symmetric = l_inv @ K @ l_inv.transpose(0, 2, 1)
-    values, vectors = np.linalg.eigh(symmetric)
-    shapes = l_inv.transpose(0, 2, 1) @ vectors  # M-orthonormal mode shapes
+    l_inv = np.linalg.inv(np.linalg.cholesky(M))
+    values, vectors = np.linalg.eigh(l_inv @ K @ l_inv.transpose(0, 2, 1))
+    shapes = l_inv.transpose(0, 2, 1) @ vectors
+    frequency = np.sqrt(np.clip(values, 0.0, None)) / (2 * np.pi)
+    frequency[~ok] = np.nan
+    return frequency, shapes
+
+
+def dominant_mode_frequency(matrices: Matrices, dof: int) -> Array:
+    """Undamped natural frequency [Hz] of the mode with the largest mass-weighted share
+    ``phi_dof (M phi)_dof`` in DOF `dof`."""
+    frequency, shapes = undamped_modes(matrices)
+    n = matrices.M.shape[1]
+    M = np.where(matrices.ok[:, None, None], matrices.M, np.eye(n))
     share = shapes[:, dof, :] * (M[:, dof, :, None] * shapes).sum(axis=1)
     pick = np.argmax(np.abs(share), axis=1)
-    omega2 = np.clip(np.take_along_axis(values, pick[:, None], axis=1)[:, 0], 0.0, None)
-    result = np.sqrt(omega2) / (2 * np.pi)
-    result[~ok] = np.nan
-    return result
+    return np.take_along_axis(frequency, pick[:, None], axis=1)[:, 0]

@@ -207,6 +207,8 @@ def minimize(
         from pymoo.algorithms.moo.mopso_cd import MOPSO_CD
 
         method = MOPSO_CD(pop_size=population)
+    # note: pymoo 0.6.2's MOPSO_CD and CMOPSO do not repeat exactly for a given seed
+    # (measured); GA, NSGA-II and PSO do
     result = pymoo_minimize(
         _Problem(), method, ("n_gen", generations), seed=seed, callback=_History(), verbose=False
     )

@@ -25,8 +25,9 @@ Spectral responses (one value per load case and speed, columns ``name@case/40kmh
 Design responses (one value per design):
 
 ``frequency``
-    Natural frequency [Hz] of a mode: ``mode = 1`` (ascending, damped) or
-    ``dominant = "seat.z"`` (undamped mode with the largest mass-weighted share of a DOF).
+    Undamped natural frequency [Hz] of a mode (as ``rc.modal_analysis``): ``mode = 1``
+    (ascending) or ``dominant = "seat.z"`` (the mode with the largest mass-weighted share
+    of a DOF).
 ``static_deflection``
     Magnitude of an element's static deflection under gravity (``element``). [m]
 ``partial_frequency``
@@ -277,9 +278,7 @@ class Evaluator:
                     dof = self._dofs.index(response.dominant)
                     values[:, target.start] = kernel.dominant_mode_frequency(matrices, dof)
                 else:
-                    if poles is None:
-                        poles = kernel.poles(matrices)
-                    freq, _ = kernel.modes(matrices, poles, len(self._dofs))
+                    freq, _ = kernel.undamped_modes(matrices)
                     values[:, target.start] = freq[:, response.mode - 1]
             else:
                 row = self._static_names.index(f"{response.element}.deflection")
