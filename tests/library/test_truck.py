@@ -92,3 +92,19 @@ def test_driver_overall_weighted_rms_increases_with_speed():
     (back x). Seed Tables 3-4: driver vibration at 40-80 km/h rises with speed."""
     values = driver_overall(variant(2).assemble(), [40.0, 60.0, 80.0])
     assert np.all(np.diff(values) > 0)
+
+
+@pytest.mark.xfail(
+    strict=True,
+    raises=AssertionError,
+    reason="not reproduced above 60 km/h: the carriage r.m.s. (2-mode chassis) peaks at "
+    "60 km/h and falls at 70 and 80 km/h. The 1.35 m tandem spacing (chosen) cancels the "
+    "middle and rear axles' bounce input at v / (2 x 1.35 m) = 8.2 Hz at 80 km/h, on the "
+    "carriage's bounce on its mounts (about 8 Hz, chosen): its 7-10 Hz r.m.s. drops from "
+    "0.21 to 0.08 m/s^2 between 60 and 80 km/h, with isotropic or identical tracks alike",
+)
+def test_carriage_rms_rises_with_speed_after_figure_6():
+    """Seed 3.2, Fig. 6: 'the vehicle vibration increases obviously with increasing travel
+    speed' (carriage floor, 40-80 km/h, measured and simulated)."""
+    values = [carriage_rms(2, speed) for speed in (40.0, 50.0, 60.0, 70.0, 80.0)]
+    assert np.all(np.diff(values) > 0)
