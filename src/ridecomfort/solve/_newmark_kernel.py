@@ -70,6 +70,48 @@ def compiled_loop():
             weights[j] = k_j + velocity_factor * c_j
 
     @numba.njit(cache=True)
+    def laws_at(
+        rows,
+        q,
+        v,
+        input_deflection,
+        input_rate,
+        delta,
+        rate,
+        codes,
+        parameters,
+        table_velocity,
+        table_force,
+        offsets,
+        static,
+        forces,
+        weights,
+        velocity_factor,
+    ):
+        """Deflections and rates of the law coordinates at (q, v), then the laws there."""
+        for j in range(rows.shape[0]):
+            d = input_deflection[j]
+            r = input_rate[j]
+            for i in range(rows.shape[1]):
+                d += rows[j, i] * q[i]
+                r += rows[j, i] * v[i]
+            delta[j] = d
+            rate[j] = r
+        evaluate(
+            codes,
+            parameters,
+            table_velocity,
+            table_force,
+            offsets,
+            static,
+            delta,
+            rate,
+            forces,
+            weights,
+            velocity_factor,
+        )
+
+    @numba.njit(cache=True)
     def solve_in_place(matrix, vector):
         """Gaussian elimination with partial pivoting; `vector` becomes the solution.
         (Small systems: explicit loops beat a LAPACK call's overhead here.)"""
@@ -177,23 +219,20 @@ def compiled_loop():
                 for i in range(n):
                     a_next[i] = (q_next[i] - predictor_q[i]) * acceleration_factor
                     v_next[i] = predictor_v[i] + gamma * dt * a_next[i]
-                for j in range(n_laws):
-                    d = law_input_deflection[j, k + 1]
-                    r = law_input_rate[j, k + 1]
-                    for i in range(n):
-                        d += rows[j, i] * q_next[i]
-                        r += rows[j, i] * v_next[i]
-                    delta[j] = d
-                    rate[j] = r
-                evaluate(
+                laws_at(
+                    rows,
+                    q_next,
+                    v_next,
+                    law_input_deflection[:, k + 1],
+                    law_input_rate[:, k + 1],
+                    delta,
+                    rate,
                     codes,
                     parameters,
                     table_velocity,
                     table_force,
                     offsets,
                     static,
-                    delta,
-                    rate,
                     forces,
                     weights,
                     velocity_factor,
@@ -235,23 +274,20 @@ def compiled_loop():
                 q[i, k + 1] = q_next[i]
                 v[i, k + 1] = v_next[i]
                 a[i, k + 1] = a_next[i]
-            for j in range(n_laws):
-                d = law_input_deflection[j, k + 1]
-                r = law_input_rate[j, k + 1]
-                for i in range(n):
-                    d += rows[j, i] * q_next[i]
-                    r += rows[j, i] * v_next[i]
-                delta[j] = d
-                rate[j] = r
-            evaluate(
+            laws_at(
+                rows,
+                q_next,
+                v_next,
+                law_input_deflection[:, k + 1],
+                law_input_rate[:, k + 1],
+                delta,
+                rate,
                 codes,
                 parameters,
                 table_velocity,
                 table_force,
                 offsets,
                 static,
-                delta,
-                rate,
                 forces,
                 weights,
                 velocity_factor,
