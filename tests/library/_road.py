@@ -1,4 +1,7 @@
-"""Spectral road response for the seed-finding tests (ISO 8608 class roads, no public API yet).
+"""Spectral road response written out before the public API existed (ISO 8608 class roads).
+
+No test uses it any more (they call ``rc.random_response``); it stays only because
+``benchmarks/bench_truck.py`` imports it. Remove it once the benchmark uses the public API.
 
 Written out here, per the team brief, so the tests do not wait for the lead's
 ``random_response``: ISO 8608 displacement PSD ``Gd(n) = Gd(n0) (n / n0)^-2`` with
