@@ -87,8 +87,8 @@ def test_cab_mounts_are_the_seeds_table_5_initial_design():
 def test_sprung_mass_frequency_near_2_73_hz_from_the_ride_rates():
     """Seed 4.3: 'the natural frequency of the sprung mass was 2.73 Hz', the one-mass
     estimate sqrt(K / M) / (2 pi) with K the sum of the axles' ride rates (suspension in
-    series with the tyres) and M the sprung
-    mass (cab + frame + powertrain). 'Near': within 20 %. The model's value (2.74 Hz)
+    series with the tyres) and M the sprung mass (cab + frame + powertrain). 'Near':
+    within 20 %. The model's value (2.74 Hz)
     comes from the Chrono Kraz spring rates and mass, not from fitting the seed's number."""
     p = model().parameters
     ride_rate = 0.0
