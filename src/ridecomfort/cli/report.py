@@ -1,0 +1,66 @@
+"""``ridecomfort report MODEL [--road C] [--speeds 30:80:10] [--study RESULTS] --out F.html``:
+the design-review report, one self-contained HTML file (figures embedded)."""
+
+from __future__ import annotations
+
+import shlex
+import sys
+
+from ridecomfort.cli._common import add_model_argument, add_set_argument, load
+from ridecomfort.cli._excitation import parse_speeds
+from ridecomfort.errors import ModelError
+
+
+def register(subparsers) -> None:
+    parser = subparsers.add_parser(
+        "report",
+        help="design-review report: model, modes, transmissibility, spectra, ISO 2631-1 "
+        "ratings (and a study) in one self-contained HTML file",
+    )
+    add_model_argument(parser)
+    parser.add_argument(
+        "--road", default="C", metavar="CLASS", help="ISO 8608 road class A..H (default C)"
+    )
+    parser.add_argument("--speed", metavar="V", help="one speed with unit, e.g. 60km/h")
+    parser.add_argument(
+        "--speeds", metavar="A:B:STEP", help="speeds in km/h, e.g. 30:80:10 (default 30:90:15)"
+    )
+    parser.add_argument(
+        "--study",
+        metavar="RESULTS",
+        help="a study's results folder (what 'ridecomfort study' wrote)",
+    )
+    parser.add_argument("--out", required=True, metavar="FILE.html", help="report file")
+    parser.add_argument(
+        "--figures",
+        metavar="DIR",
+        help="also write every figure as PNG and SVG into DIR (for slides)",
+    )
+    add_set_argument(parser)
+    parser.set_defaults(run=run)
+
+
+def run(args) -> int:
+    from ridecomfort.report.html import write_report
+    from ridecomfort.report.study import read_study
+
+    model = load(args)
+    if not args.speed and not args.speeds:
+        args.speeds = "30:90:15"
+    speeds = parse_speeds(args)
+    road = args.road.strip().upper()
+    if road not in tuple("ABCDEFGH"):
+        raise ModelError(f"--road expects an ISO 8608 class A..H, got '{args.road}'")
+    study = read_study(args.study) if args.study else None
+    command = "ridecomfort " + " ".join(shlex.quote(a) for a in sys.argv[1:]) if sys.argv else ""
+    path = write_report(
+        model,
+        args.out,
+        road=road,
+        speeds=speeds,
+        study=study,
+        figures_dir=args.figures,
+        command=command,
+    )
+    print(f"wrote {path}" + (f" and figures in {args.figures}" if args.figures else ""))
+    return 0

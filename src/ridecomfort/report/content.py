@@ -1,0 +1,241 @@
+"""What a design-review report holds: the numbers, computed once, before any rendering.
+
+:func:`collect` runs the pipeline on one model (description, modes, transmissibility, output
+spectra on a road, ISO 2631-1 comfort per position and speed) and returns a
+:class:`ReportContent` of plain data that :mod:`ridecomfort.report.html` renders and
+:mod:`ridecomfort.report.figures` plots. The explorer (:mod:`ridecomfort.explore`) reuses
+:func:`ratable_system` and :func:`transmissibility`.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import warnings
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from ridecomfort.model.system import LinearSystem
+
+#: frequency range [Hz] of the report's transmissibility and spectra plots: the band of
+#: ISO 2631-1 (0.5-80 Hz for health, comfort and perception)
+PLOT_BAND = (0.5, 80.0)
+#: points of the geometric frequency grid over :data:`PLOT_BAND`
+PLOT_POINTS = 600
+
+
+def ratable_system(system: LinearSystem) -> tuple[LinearSystem, tuple[str, ...]]:
+    """The system with only the position axes ISO 2631-1 gives a weighting for.
+
+    A model may declare axes at a position that the standard does not weight there (e.g.
+    roll at a ``floor`` position: ISO 2631-1 Table 1 weights rotations only on the seat
+    surface). Those axes are dropped from the rating, and a note says which.
+
+    Parameters
+    ----------
+    system
+        The assembled model.
+
+    Returns
+    -------
+    system : LinearSystem
+        A copy whose ``positions`` keep only weighted axes (the same object if none dropped).
+    notes : tuple of str
+        One note per position that lost axes.
+    """
+    from ridecomfort.evaluate import iso2631
+
+    kept: dict[str, tuple[str, tuple[str, ...]]] = {}
+    notes = []
+    for name, (kind, axes) in system.positions.items():
+        table = iso2631.POSITIONS[iso2631.position_kind(kind)]
+        ratable = tuple(axis for axis in axes if axis in table)
+        dropped = [axis for axis in axes if axis not in table]
+        if dropped:
+            notes.append(
+                f"position {name} ({kind}): axes {', '.join(dropped)} not rated - ISO 2631-1 "
+                f"gives no weighting for them at a {kind} position"
+            )
+        if ratable:
+            kept[name] = (kind, ratable)
+    if not notes:
+        return system, ()
+    return dataclasses.replace(system, positions=kept), tuple(notes)
+
+
+def rated_channels(system: LinearSystem) -> dict[str, tuple[str, str, str]]:
+    """Acceleration channel of every rated position axis.
+
+    Returns
+    -------
+    dict
+        ``{"driver_seat.z.acc": (position, axis, weighting name)}``, in the model's order.
+    """
+    from ridecomfort.evaluate import iso2631
+
+    channels = {}
+    for name, (kind, axes) in system.positions.items():
+        for axis in axes:
+            channels[f"{name}.{axis}.acc"] = (name, axis, iso2631.axis_entry(kind, axis).weighting)
+    return channels
+
+
+def transmissibility(frf, output: str, input_: str) -> NDArray[np.float64]:
+    """Acceleration transmissibility ``|a_out / a_in|`` [-] of one path.
+
+    The frequency response is per unit input displacement; dividing an acceleration output
+    by the input acceleration ``-(2 pi f)^2 u`` gives the dimensionless ratio (equal to the
+    displacement transmissibility).
+
+    Parameters
+    ----------
+    frf
+        A :class:`~ridecomfort.solve.frequency.FrequencyResponse` with `output` (an
+        ``*.acc`` channel) and `input_`.
+    output, input_
+        Channel and input names.
+    """
+    omega = 2.0 * np.pi * frf.f
+    return np.abs(frf[output, input_]) / omega**2
+
+
+def plot_grid(points: int = PLOT_POINTS) -> NDArray[np.float64]:
+    """Geometric grid over :data:`PLOT_BAND` [Hz]."""
+    return np.geomspace(*PLOT_BAND, points)
+
+
+@dataclass(frozen=True)
+class StudySection:
+    """A study's results as the report shows them (see :func:`ridecomfort.report.study`).
+
+    Attributes
+    ----------
+    name, model, source
+        Study name, the model it varied and the results folder it was read from.
+    variables
+        ``[{"name", "parameter", "lower", "upper", "baseline", "unit"}]``.
+    effects
+        ``[{"response", "kind", "rows": [{"factor", <value>, ...}]}]``: ANOVA
+        contributions (``contribution_percent``), standardized effects (``t``), Sobol
+        (``S1``, ``ST``) or Morris (``mu_star``) indices, as the study wrote them.
+    surfaces
+        ``[{"x", "y", "x_values", "y_values", "z" (2-D list), "response"}]``.
+    pareto
+        ``{"objectives": [names], "points": [[values]], "labels": [...]}`` or empty.
+    comparison
+        Rows of the baseline-vs-optimum table: ``{"quantity", "baseline", "optimum",
+        "change_percent", "unit"}``.
+    notes
+        What was missing or could not be read.
+    """
+
+    name: str
+    model: str
+    source: str
+    variables: list[dict] = field(default_factory=list)
+    effects: list[dict] = field(default_factory=list)
+    surfaces: list[dict] = field(default_factory=list)
+    pareto: dict[str, Any] = field(default_factory=dict)
+    comparison: list[dict] = field(default_factory=list)
+    notes: tuple[str, ...] = ()
+
+
+@dataclass(frozen=True)
+class ReportContent:
+    """Everything a report shows, as plain data.
+
+    Attributes
+    ----------
+    description
+        :func:`ridecomfort.cli.describe.describe` of the model (bodies, parameters with
+        units and sources, inputs, positions, occupants).
+    modes
+        :class:`~ridecomfort.solve.modal.ModalResult`.
+    frf
+        :class:`~ridecomfort.solve.frequency.FrequencyResponse` of every rated channel from
+        every input, on :func:`plot_grid`.
+    spectra
+        :class:`~ridecomfort.solve.spectral.SpectralResponse` of the rated channels at every
+        speed, on the same grid.
+    comfort
+        :class:`~ridecomfort.rating.ComfortResult` (spectral method, default grid).
+    channels
+        :func:`rated_channels` of the rated system.
+    road
+        ISO 8608 road class.
+    speeds
+        Speeds [m/s].
+    study
+        The study section, or None.
+    notes
+        Axes not rated, and anything else a reader must know.
+    """
+
+    description: dict
+    modes: Any
+    frf: Any
+    spectra: Any
+    comfort: Any
+    channels: dict[str, tuple[str, str, str]]
+    road: str
+    speeds: NDArray[np.float64]
+    study: StudySection | None = None
+    notes: tuple[str, ...] = ()
+
+
+def collect(
+    model,
+    road: str = "C",
+    speeds: ArrayLike = (60 / 3.6,),
+    study: StudySection | None = None,
+) -> ReportContent:
+    """Compute every number of the report of one model.
+
+    Parameters
+    ----------
+    model
+        A :class:`~ridecomfort.model.core.Model`.
+    road
+        ISO 8608 road class ``"A"`` ... ``"H"``.
+    speeds
+        Speeds [m/s].
+    study
+        An optional :class:`StudySection` (from :func:`ridecomfort.report.study.read_study`).
+
+    Returns
+    -------
+    ReportContent
+    """
+    from ridecomfort import excitation
+    from ridecomfort.cli.describe import describe
+    from ridecomfort.rating import ride_comfort
+    from ridecomfort.solve import frequency_response, modal_analysis, random_response
+
+    speeds = np.atleast_1d(np.asarray(speeds, dtype=float))
+    road = road.strip().upper()
+    system, notes = ratable_system(model.assemble())
+    channels = rated_channels(system)
+    excitation_ = excitation.ISO8608(road)
+    f = plot_grid()
+    with warnings.catch_warnings():
+        # the plot grid is for figures; the ratings below use the solver's resolving grid
+        warnings.simplefilter("ignore")
+        frf = frequency_response(system, f, inputs=list(system.inputs), outputs=list(channels))
+        spectra = random_response(system, excitation_, speeds, f=f, outputs=list(channels))
+    comfort = ride_comfort(system, excitation_, speeds) if channels else None
+    if not channels:
+        notes = (*notes, "the model declares no ISO 2631-1 measuring positions: no rating")
+    return ReportContent(
+        description=describe(model),
+        modes=modal_analysis(system),
+        frf=frf,
+        spectra=spectra,
+        comfort=comfort,
+        channels=channels,
+        road=road,
+        speeds=speeds,
+        study=study,
+        notes=(*notes, *(comfort.notes if comfort else ())),
+    )

@@ -1,0 +1,283 @@
+"""A design study's results folder, read into the report's study section.
+
+The folder is what ``ridecomfort study STUDY.toml --out DIR`` writes
+(:func:`ridecomfort.study.runner.run_study`):
+
+``summary.json`` (required)
+    ``study``, ``model``, ``variables``, ``columns``, ``baseline`` (response columns of the
+    baseline design) and ``methods`` (one entry per method run: ``grid.variables`` and
+    ``grid.best``; ``doe.contributions`` / ``doe.effects``; ``sensitivity.indices``;
+    ``optimize.optimum`` and ``optimize.objectives``).
+``evaluations.csv``
+    Every design evaluated, with its ``stage``; the ``baseline`` row gives the baseline
+    design, the spread of all rows the range explored.
+``contributions_<label>.csv``, ``effects_<label>.csv``
+    ANOVA contributions (``factor``, ``P_percent``) and standardized effects (``factor``,
+    ``t``, ``t_critical``) of a DOE, one file per response label (``(`` -> ``_``, ``)``
+    dropped).
+``grid.csv``
+    The grid designs with every response column: pivoted into surfaces over the two grid
+    variables, each response reduced over its columns as the grid's label says
+    (``max(seat_aw)`` = max over the ``seat_aw@...`` columns).
+``pareto.csv``
+    Non-dominated designs: variables, objective labels, ``feasible``.
+``optimum_vs_baseline.csv``
+    ``column, baseline, optimum, change_percent``.
+
+Anything missing is left out of the section with a note; a folder without ``summary.json``
+is refused with a :class:`~ridecomfort.ModelError` saying what it must hold.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+import re
+from pathlib import Path
+
+import numpy as np
+
+from ridecomfort.errors import ModelError
+from ridecomfort.report.content import StudySection
+
+_REDUCED = re.compile(r"^(max|mean|min|rms)\((.+)\)$")
+
+
+def _rows(path: Path) -> list[dict]:
+    with path.open(newline="", encoding="utf-8") as handle:
+        return list(csv.DictReader(handle))
+
+
+def _float(text) -> float:
+    try:
+        return float(text)
+    except (TypeError, ValueError):
+        return math.nan
+
+
+def _safe(label: str) -> str:
+    """The file-name form of a response label, as the study runner writes it."""
+    return label.replace("(", "_").replace(")", "")
+
+
+def reduce_columns(row: dict, label: str, columns: list[str]) -> float:
+    """A response label's value in one design row.
+
+    Parameters
+    ----------
+    row
+        ``{column: value}``.
+    label
+        ``"max(seat_aw)"`` (reduced over the ``seat_aw@...`` columns) or a column name.
+    columns
+        The study's response columns.
+    """
+    if label in row:
+        return _float(row[label])
+    match = _REDUCED.match(label)
+    if not match:
+        return math.nan
+    how, response = match.groups()
+    values = np.array(
+        [_float(row[c]) for c in columns if c == response or c.startswith(f"{response}@")]
+    )
+    if values.size == 0:
+        return math.nan
+    return float(
+        {"max": np.max, "mean": np.mean, "min": np.min, "rms": lambda v: np.sqrt(np.mean(v**2))}[
+            how
+        ](values)
+    )
+
+
+def read_study(folder: str | Path) -> StudySection:
+    """The study section of a report, from a study's results folder (module notes).
+
+    Parameters
+    ----------
+    folder
+        The folder ``ridecomfort study`` wrote.
+
+    Returns
+    -------
+    StudySection
+
+    Raises
+    ------
+    ModelError
+        If the folder has no readable ``summary.json``.
+    """
+    folder = Path(folder)
+    summary_path = folder / "summary.json"
+    if not summary_path.is_file():
+        raise ModelError(
+            "a study results folder must hold summary.json (as 'ridecomfort study STUDY.toml "
+            "--out DIR' writes it), with evaluations.csv, grid.csv, pareto.csv ... beside it",
+            source=str(folder),
+        )
+    try:
+        summary = json.loads(summary_path.read_text(encoding="utf-8"))
+    except json.JSONDecodeError as error:
+        raise ModelError(f"summary.json is not JSON: {error}", source=str(folder)) from None
+    for key in ("study", "model", "variables", "columns"):
+        if key not in summary:
+            raise ModelError(f"summary.json has no '{key}'", source=str(summary_path))
+    names = list(summary["variables"])
+    columns = list(summary["columns"])
+    methods = summary.get("methods", {})
+    notes: list[str] = []
+
+    # variables: baseline design and the range the study explored
+    variables = []
+    evaluations = folder / "evaluations.csv"
+    rows = _rows(evaluations) if evaluations.is_file() else []
+    baseline_row = next((r for r in rows if r.get("stage") == "baseline"), None)
+    for name in names:
+        values = np.array([_float(r.get(name)) for r in rows])
+        values = values[np.isfinite(values)]
+        variables.append(
+            {
+                "name": name,
+                "parameter": "",
+                "lower": float(values.min()) if values.size else None,
+                "upper": float(values.max()) if values.size else None,
+                "baseline": _float(baseline_row[name]) if baseline_row else None,
+                "unit": "",
+            }
+        )
+    if not rows:
+        notes.append("evaluations.csv missing: variable ranges and baseline not shown")
+
+    # effects and contributions
+    effects: list[dict] = []
+    doe = methods.get("doe", {})
+    for label in doe.get("contributions", {}):
+        path = folder / f"contributions_{_safe(label)}.csv"
+        table = (
+            _rows(path)
+            if path.is_file()
+            else [{"factor": k, "P_percent": v} for k, v in doe["contributions"][label].items()]
+        )
+        rows_ = [
+            {"factor": r["factor"], "contribution_percent": _float(r["P_percent"])} for r in table
+        ]
+        effects.append({"response": label, "kind": "ANOVA contributions", "rows": rows_})
+    for label, entry in doe.get("effects", {}).items():
+        critical = entry.get("t_critical", math.nan)
+        effects.append(
+            {
+                "response": label,
+                "kind": f"standardized effects (|t| > {critical:.3g} significant)",
+                "rows": [{"factor": k, "t": float(v)} for k, v in entry["t"].items()],
+            }
+        )
+    sensitivity = methods.get("sensitivity", {})
+    for label, table in sensitivity.get("indices", {}).items():
+        method = sensitivity.get("method", "sensitivity")
+        effects.append(
+            {"response": label, "kind": f"{method} indices", "rows": [dict(r) for r in table]}
+        )
+
+    # surfaces over the grid's two variables
+    surfaces = []
+    grid = methods.get("grid", {})
+    grid_path = folder / "grid.csv"
+    if grid and len(grid.get("variables", [])) == 2 and grid_path.is_file():
+        x_name, y_name = grid["variables"]
+        design = [r for r in _rows(grid_path) if r.get("status", "ok") == "ok"]
+        x_values = sorted({_float(r[x_name]) for r in design})
+        y_values = sorted({_float(r[y_name]) for r in design})
+        base = (
+            [_float(baseline_row[x_name]), _float(baseline_row[y_name])] if baseline_row else None
+        )
+        for label in grid.get("best", {}):
+            z = np.full((len(y_values), len(x_values)), np.nan)
+            for r in design:
+                i = x_values.index(_float(r[x_name]))
+                j = y_values.index(_float(r[y_name]))
+                z[j, i] = reduce_columns(r, label, columns)
+            if np.isfinite(z).sum() >= 4:
+                surfaces.append(
+                    {
+                        "x": x_name,
+                        "y": y_name,
+                        "x_values": x_values,
+                        "y_values": y_values,
+                        "z": z.tolist(),
+                        "response": label,
+                        "baseline": base,
+                    }
+                )
+    elif grid:
+        notes.append("grid.csv missing or not over two variables: no surfaces")
+
+    # Pareto front and the optimum
+    pareto: dict = {}
+    comparison: list[dict] = []
+    optimize = methods.get("optimize", {})
+    pareto_path = folder / "pareto.csv"
+    if optimize and pareto_path.is_file():
+        table = _rows(pareto_path)
+        objectives = [k for k in (table[0] if table else {}) if k not in names and k != "feasible"]
+        feasible = [r for r in table if r.get("feasible", "True") == "True"]
+        if len(objectives) >= 2 and len(feasible) >= 2:
+            baseline_values = summary.get("baseline", {})
+            pareto = {
+                "objectives": objectives[:2],
+                "points": [[_float(r[o]) for o in objectives[:2]] for r in feasible],
+                "baseline": [reduce_columns(baseline_values, o, columns) for o in objectives[:2]]
+                if baseline_values
+                else None,
+                "optimum": [optimize["objectives"][o] for o in objectives[:2]]
+                if all(o in optimize.get("objectives", {}) for o in objectives[:2])
+                else None,
+            }
+        elif len(objectives) < 2:
+            notes.append(
+                f"single-objective optimisation ({', '.join(objectives) or 'objective'}): "
+                "no Pareto front; the optimum is in the baseline-vs-optimum table"
+            )
+    if optimize:
+        for name in names:
+            if name in optimize.get("optimum", {}):
+                base = _float(baseline_row[name]) if baseline_row else math.nan
+                value = float(optimize["optimum"][name])
+                comparison.append(
+                    {
+                        "quantity": f"variable {name}",
+                        "baseline": base,
+                        "optimum": value,
+                        "change_percent": 100 * (value - base) / base if base else math.nan,
+                        "unit": "",
+                    }
+                )
+        path = folder / "optimum_vs_baseline.csv"
+        if path.is_file():
+            for r in _rows(path):
+                comparison.append(
+                    {
+                        "quantity": r["column"],
+                        "baseline": _float(r["baseline"]),
+                        "optimum": _float(r["optimum"]),
+                        "change_percent": _float(r["change_percent"]),
+                        "unit": "",
+                    }
+                )
+        else:
+            notes.append("optimum_vs_baseline.csv missing: no comparison table")
+    notes.append(
+        "variable values and responses as the study writes them: SI units, and "
+        "variables given as a percent range are factors on the baseline value"
+    )
+    return StudySection(
+        name=str(summary["study"]),
+        model=str(summary["model"]),
+        source=str(folder),
+        variables=variables,
+        effects=effects,
+        surfaces=surfaces,
+        pareto=pareto,
+        comparison=comparison,
+        notes=tuple(notes),
+    )
