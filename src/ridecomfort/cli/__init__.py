@@ -24,6 +24,8 @@ COMMANDS = (
     "describe",
     "study",
     "validate",
+    "report",
+    "explore",
 )
 
 

@@ -1,0 +1,1 @@
+"""Live exploration of a design: a local web app (Dash) on the spectral solver."""

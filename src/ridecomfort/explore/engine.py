@@ -1,0 +1,334 @@
+"""The explorer's computation: one design, one road and speed -> what the page shows.
+
+Nothing here knows about the web page. :class:`Explorer` holds the model, the slider
+parameters and a fixed frequency grid; :meth:`Explorer.evaluate` re-assembles the model with
+the slider values and returns a :class:`Snapshot`: the transmissibility and acceleration PSD
+of the chosen occupant channel, and the ISO 2631-1 rating of every measuring position. The
+grid is fixed (geometric, 0.5-80 Hz, :data:`POINTS` points) so that a slider move costs one
+assembly, one rating and one frequency response: tens of milliseconds for the 24-DOF truck.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import re
+import time
+import warnings
+from dataclasses import dataclass
+from functools import lru_cache
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ridecomfort.errors import ModelError, unknown
+
+#: points of the explorer's fixed frequency grid over 0.5-80 Hz
+POINTS = 800
+#: default slider range: baseline times (1 - SPAN, 1 + SPAN)
+SPAN = 0.5
+#: element names that a default slider set prefers, in order
+_PREFERRED = ("seat", "cab", "suspension")
+
+
+@dataclass(frozen=True)
+class Slider:
+    """One parameter on a slider.
+
+    Attributes
+    ----------
+    name
+        Dotted parameter name (``seat_suspension.k``).
+    baseline
+        The model's value [SI].
+    lower, upper
+        Slider bounds [SI].
+    unit
+        SI unit of the parameter (pint spelling, ``N/m``).
+    """
+
+    name: str
+    baseline: float
+    lower: float
+    upper: float
+    unit: str
+
+
+def default_parameters(model, count: int = 4) -> list[str]:
+    """The parameters a slider set starts with when none are named.
+
+    The stiffness ``k`` and damping ``c`` of the first spring-damper elements whose names
+    contain ``seat``, then ``cab``, then ``suspension`` (the ones a ride engineer moves
+    first), up to `count`; if there are none, the first `count` ``.k``/``.c`` parameters.
+    """
+    names = [n for n in model.parameters if re.fullmatch(r"[\w]+\.(k|c)", n)]
+    chosen: list[str] = []
+    for word in _PREFERRED:
+        for name in names:
+            if word in name.split(".")[0] and name not in chosen:
+                chosen.append(name)
+        if len(chosen) >= count:
+            break
+    chosen = chosen[:count] or names[:count]
+    if not chosen:
+        raise ModelError(
+            "the model has no stiffness or damping parameter to put on a slider; "
+            "name parameters with --params",
+            source=model.name,
+        )
+    return chosen
+
+
+def parse_params(model, text: str | None) -> list[Slider]:
+    """Sliders from ``--params``: ``"a.k=15N/mm:45N/mm,b.c"`` (bounds optional).
+
+    Parameters
+    ----------
+    model
+        The :class:`~ridecomfort.model.core.Model`.
+    text
+        Comma-separated parameter names, each optionally ``=LOWER:UPPER`` (numbers in SI or
+        quantities with units); ``None`` for :func:`default_parameters`. Without bounds a
+        slider spans the baseline +/- 50 %.
+
+    Returns
+    -------
+    list of Slider
+
+    Raises
+    ------
+    ModelError
+        For an unknown parameter (with the nearest names), bad bounds, or bounds that do not
+        hold the baseline.
+    """
+    from ridecomfort.units import to_si
+
+    items = [part.strip() for part in (text or "").split(",") if part.strip()]
+    if not items:
+        items = default_parameters(model)
+    sliders = []
+    for item in items:
+        name, _, bounds = item.partition("=")
+        name = name.strip()
+        if name not in model.parameters:
+            raise ModelError(unknown("parameter", name, list(model.parameters)), field="--params")
+        baseline = float(model.parameters[name])
+        dimension = model.parameter_dimension(name)
+        if bounds:
+            low_text, sep, high_text = bounds.partition(":")
+            if not sep:
+                raise ModelError(
+                    f"bounds of {name} must be LOWER:UPPER, got '{bounds}'", field="--params"
+                )
+            lower, upper = (
+                to_si(_number_or_text(part), dimension, field=f"--params {name}")
+                for part in (low_text, high_text)
+            )
+        else:
+            lower, upper = sorted((baseline * (1 - SPAN), baseline * (1 + SPAN)))
+            if baseline == 0:
+                raise ModelError(
+                    f"{name} is 0 in the model: give its bounds, {name}=LOW:HIGH", field="--params"
+                )
+        if not (math.isfinite(lower) and math.isfinite(upper) and lower < upper):
+            raise ModelError(
+                f"bounds of {name} must satisfy lower < upper, got {lower:g}:{upper:g}",
+                field="--params",
+            )
+        if not lower <= baseline <= upper:
+            raise ModelError(
+                f"bounds {lower:g}:{upper:g} of {name} do not hold its baseline "
+                f"{baseline:g} {model.parameter_unit(name)}",
+                field="--params",
+            )
+        sliders.append(
+            Slider(name, baseline, float(lower), float(upper), model.parameter_unit(name))
+        )
+    return sliders
+
+
+def _number_or_text(text: str):
+    text = text.strip()
+    try:
+        return float(text)
+    except ValueError:
+        return text
+
+
+@dataclass(frozen=True)
+class Snapshot:
+    """What the page shows for one design.
+
+    Attributes
+    ----------
+    f
+        Frequency grid [Hz].
+    transmissibility
+        ``|a_out / a_in|`` of the chosen channel from the chosen input [-].
+    psd
+        Acceleration PSD of the chosen channel on the road at the speed
+        [(m/s^2)^2/Hz or (rad/s^2)^2/Hz].
+    weighting
+        ISO 8041 weighting name of the chosen channel's position axis.
+    rows
+        :meth:`ridecomfort.rating.ComfortResult.rows` (one speed).
+    elapsed_ms
+        Computing time of this snapshot [ms].
+    """
+
+    f: NDArray[np.float64]
+    transmissibility: NDArray[np.float64]
+    psd: NDArray[np.float64]
+    weighting: str
+    rows: list[dict]
+    elapsed_ms: float
+
+
+class Explorer:
+    """A model, its slider parameters and the fixed grid the page evaluates designs on.
+
+    Parameters
+    ----------
+    model
+        The :class:`~ridecomfort.model.core.Model` (its values are the baseline).
+    sliders
+        From :func:`parse_params`.
+    points
+        Frequency grid points over 0.5-80 Hz.
+    """
+
+    def __init__(self, model, sliders: list[Slider], points: int = POINTS) -> None:
+        from ridecomfort.report.content import PLOT_BAND, ratable_system, rated_channels
+
+        self.model = model
+        self.sliders = list(sliders)
+        self.f = np.geomspace(*PLOT_BAND, points)
+        self.system, self.notes = ratable_system(model.assemble())
+        self.channels = rated_channels(self.system)
+        if not self.channels:
+            raise ModelError(
+                "the model declares no ISO 2631-1 measuring positions to rate", source=model.name
+            )
+        self.inputs = tuple(self.system.inputs)
+        self._batched = None
+        if self.system.is_linear and not self.system.frequency_dependent:
+            from ridecomfort.study.kernel import BatchedModel
+
+            self._batched = BatchedModel(
+                model,
+                [s.name for s in self.sliders],
+                {s.name: (s.lower, s.upper) for s in self.sliders},
+            )
+        self._baseline = lru_cache(maxsize=64)(self._evaluate_baseline)
+
+    @property
+    def baseline_values(self) -> dict[str, float]:
+        """Slider values of the baseline design [SI]."""
+        return {s.name: s.baseline for s in self.sliders}
+
+    def design(self, values: dict[str, float]):
+        """The model with the slider values (unknown names refused)."""
+        self.design_check(values)
+        return self.model.with_parameters({k: float(v) for k, v in values.items()})
+
+    def system_for(self, values: dict[str, float]):
+        """The assembled, rated system of a design.
+
+        Parameters that enter the matrices affinely (stiffness, damping, masses: checked by
+        :class:`ridecomfort.study.kernel.BatchedModel` when the explorer starts) are applied
+        by superposition on the baseline matrices, without parsing the model again; others
+        (geometry) through ``model.with_parameters(...).assemble()``.
+        """
+        from ridecomfort.report.content import ratable_system
+
+        if self._batched is None:
+            return ratable_system(self.design(values).assemble())[0]
+        self.design_check(values)
+        theta = np.array([[values.get(s.name, s.baseline) for s in self.sliders]], dtype=float)
+        arrays = self._batched.matrices(theta)
+        if not arrays.ok[0]:
+            raise ModelError(arrays.reason[0], source=self.model.name)
+        return dataclasses.replace(
+            self.system,
+            M=arrays.M[0],
+            C=arrays.C[0],
+            K=arrays.K[0],
+            input_stiffness=arrays.Bd[0],
+            input_damping=arrays.Bv[0],
+            output_displacement=arrays.Yd[0],
+            output_velocity=arrays.Yv[0],
+            output_acceleration=arrays.Ya[0],
+            feedthrough_displacement=arrays.Dd[0],
+            feedthrough_velocity=arrays.Dv[0],
+            gravity_load=arrays.g[0],
+        )
+
+    def design_check(self, values: dict[str, float]) -> None:
+        """Refuse names that are not sliders and values that are not finite numbers."""
+        names = {s.name for s in self.sliders}
+        for name, value in values.items():
+            if name not in names:
+                raise ModelError(unknown("slider parameter", name, sorted(names)))
+            if not math.isfinite(float(value)):
+                raise ModelError(f"{name} must be finite, got {value!r}")
+
+    def evaluate(
+        self, values: dict[str, float], road: str, speed_kmh: float, channel: str, input_: str
+    ) -> Snapshot:
+        """Rate one design and compute the chosen channel's curves.
+
+        Parameters
+        ----------
+        values
+            ``{parameter: value}`` [SI] for (some of) the sliders.
+        road
+            ISO 8608 class ``"A"`` ... ``"H"``.
+        speed_kmh
+            Speed [km/h].
+        channel
+            A rated acceleration channel (``driver_seat.z.acc``).
+        input_
+            The road input of the transmissibility.
+        """
+        from ridecomfort import excitation
+        from ridecomfort.rating import ride_comfort
+        from ridecomfort.report.content import transmissibility
+        from ridecomfort.solve import frequency_response, random_response
+
+        if channel not in self.channels:
+            raise ModelError(unknown("channel", channel, list(self.channels)))
+        if input_ not in self.inputs:
+            raise ModelError(unknown("input", input_, list(self.inputs)))
+        start = time.perf_counter()
+        system = self.system_for(values)
+        road_ = excitation.ISO8608(road)
+        speed = float(speed_kmh) / 3.6
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")  # grid resolution: checked by the tests instead
+            comfort = ride_comfort(system, road_, speed, f=self.f)
+            spectra = random_response(system, road_, speed, f=self.f, outputs=[channel])
+        frf = frequency_response(system, self.f, inputs=[input_], outputs=[channel])
+        return Snapshot(
+            f=self.f,
+            transmissibility=transmissibility(frf, channel, input_),
+            psd=spectra.psd(channel),
+            weighting=self.channels[channel][2],
+            rows=comfort.rows(),
+            elapsed_ms=1e3 * (time.perf_counter() - start),
+        )
+
+    def _evaluate_baseline(
+        self, road: str, speed_kmh: float, channel: str, input_: str
+    ) -> Snapshot:
+        return self.evaluate({}, road, speed_kmh, channel, input_)
+
+    def baseline(self, road: str, speed_kmh: float, channel: str, input_: str) -> Snapshot:
+        """:meth:`evaluate` of the baseline design (cached per road, speed, channel, input)."""
+        return self._baseline(road, float(speed_kmh), channel, input_)
+
+    def save(self, values: dict[str, float], path) -> None:
+        """Write the design with the slider values as a model file (TOML, SI units)."""
+        from pathlib import Path
+
+        design = self.design(values)
+        Path(path).write_text(design.to_toml(), encoding="utf-8")
