@@ -3,7 +3,9 @@
 Each element deflection coordinate is a row ``delta = G q + G_u u`` built from the kinematics
 of its two ends; the element then contributes ``k G^T G`` to K, ``c G^T G`` to C and
 ``-k G^T G_u``, ``-c G^T G_u`` to the input matrices. M, C and K are symmetric by
-construction and K is positive semi-definite for non-negative stiffnesses.
+construction and K is positive semi-definite for non-negative stiffnesses. Elements with a
+``speed_terms(layout, spec, speed)`` method (the wheel-rail contact) add their terms at the
+speed given to :func:`assemble`; those may make C and K non-symmetric.
 """
 
 from __future__ import annotations
@@ -102,8 +104,17 @@ class _Layout:
         return direction @ (motion_a - motion_b), direction @ (input_a - input_b)
 
 
-def assemble(spec: ModelSpec) -> LinearSystem:
-    """Build the :class:`LinearSystem` of a validated model."""
+def assemble(spec: ModelSpec, speed: float | None = None) -> LinearSystem:
+    """Build the :class:`LinearSystem` of a validated model.
+
+    Parameters
+    ----------
+    spec
+        The validated model.
+    speed
+        Vehicle speed [m/s] for elements whose terms depend on it (a wheel-rail contact's
+        creep damping, :mod:`ridecomfort.rail.wheelset`); ignored by every other element.
+    """
     layout = _Layout(spec)
     n_dofs, n_inputs = len(layout.dofs), len(layout.inputs)
 
@@ -204,6 +215,21 @@ def assemble(spec: ModelSpec) -> LinearSystem:
                 dependent.append(
                     FrequencyDependentTerm(label, g_q, g_u, element.table, k, element.fit)
                 )
+
+    # speed-dependent elements (wheel-rail contact) add their own terms, which need not be
+    # symmetric: creep forces couple lateral and yaw, the gravitational stiffness lateral
+    # and roll
+    for element in spec.elements.values():
+        speed_terms = getattr(element, "speed_terms", None)
+        if speed_terms is None:
+            continue
+        terms = speed_terms(layout, spec, speed)
+        stiffness += terms.K
+        damping += terms.C
+        input_stiffness += terms.input_stiffness
+        input_damping += terms.input_damping
+        for name, unit, rows in terms.outputs:
+            add_output(name, unit, **rows)
 
     def stack(rows, width):
         return np.array(rows).reshape(len(rows), width)

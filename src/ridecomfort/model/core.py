@@ -10,6 +10,7 @@ from typing import Any
 
 from ridecomfort.errors import ModelError, unknown
 from ridecomfort.model.schema import ModelSpec, parse_model
+from ridecomfort.rail import wheelset as _wheelset  # noqa: F401 (registers wheel_rail_contact)
 from ridecomfort.units import SI_UNITS
 
 
@@ -92,11 +93,23 @@ class Model:
             container[path[-1]] = list(value) if isinstance(value, tuple) else value
         return Model(document, self.source)
 
-    def assemble(self):
-        """The :class:`~ridecomfort.model.system.LinearSystem` of this model."""
+    def assemble(self, speed: float | str | None = None):
+        """The :class:`~ridecomfort.model.system.LinearSystem` of this model.
+
+        Parameters
+        ----------
+        speed
+            Vehicle speed [m/s] (or a string with a unit, "160 km/h") for models whose
+            terms depend on it (wheel-rail contact: creep damping ~ 1/speed); other models
+            ignore it. None uses a contact's ``reference_speed``.
+        """
         from ridecomfort.model.assembly import assemble
 
-        return assemble(self.spec)
+        if isinstance(speed, str):
+            from ridecomfort.units import to_si
+
+            speed = to_si(speed, "speed", field="speed")
+        return assemble(self.spec, speed)
 
     def to_toml(self) -> str:
         """The normalised document as TOML text (SI units)."""

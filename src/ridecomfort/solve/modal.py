@@ -148,6 +148,10 @@ def modal_analysis(system: LinearSystem) -> ModalResult:
         reported with ``rigid_body=True``, not treated as errors.
     """
     mass, stiffness, n = system.M, system.K, system.n_dofs
+    # a wheel-rail contact (creep, gravitational stiffness) makes K non-symmetric: there is
+    # no real undamped problem then, and the modes come from the damped poles alone
+    if not np.allclose(stiffness, stiffness.T, rtol=1e-10, atol=1e-12 * np.abs(stiffness).max()):
+        return _modes_from_poles(system)
     eigenvalues, shapes = scipy.linalg.eigh(stiffness, mass)
     scale = max(float(np.max(np.abs(eigenvalues))), 1.0)
     rigid = eigenvalues < max(RIGID_BODY_TOLERANCE * scale, 1e-6)
@@ -199,6 +203,66 @@ def modal_analysis(system: LinearSystem) -> ModalResult:
         complex_shapes=complex_shapes[:, order],
         poles=poles,
         rigid_body=rigid[order],
+    )
+
+
+def _modes_from_poles(system: LinearSystem) -> ModalResult:
+    """Modes of a system with non-symmetric K, from the state-space poles only.
+
+    Each complex pair gives a mode with ``omega_n = |lambda|``, ``zeta = -Re(lambda) /
+    |lambda|`` and the displacement part of its eigenvector as shape (real part, after
+    rotating the largest component to be real and positive; energy shares from it). Real
+    poles (overdamped motion, e.g. creep-damped wheelset modes at low speed) are paired by
+    shape similarity as in :func:`_overdamped_ratio`; a leftover real pole is reported
+    alone with ``zeta = 1``. ``frequencies_hz`` are then the poles' magnitudes, not
+    undamped natural frequencies.
+    """
+    n, mass = system.n_dofs, system.M
+    poles, vectors = scipy.linalg.eig(system.state_space(outputs=[], inputs=[]).A)
+    displacement = vectors[:n]
+    magnitude = np.abs(poles)
+    scale = max(float(magnitude.max(initial=0.0)), 1.0)
+    zero = magnitude < ZERO_POLE_TOLERANCE * scale
+    upper = (poles.imag > 1e-12 * np.maximum(magnitude, 1.0)) & ~zero
+    real = (np.abs(poles.imag) <= 1e-12 * np.maximum(magnitude, 1.0)) & ~zero
+    entries = []  # (omega_n, zeta, damped, shape, rigid)
+    for index in np.flatnonzero(upper):
+        pole = poles[index]
+        entries.append(
+            (abs(pole), -pole.real / abs(pole), pole.imag, displacement[:, index], False)
+        )
+    remaining = [int(i) for i in np.flatnonzero(real)]
+    while remaining:
+        index = remaining.pop(0)
+        a = -poles[index].real
+        if remaining:
+            mac = _mac(displacement[:, [index]], displacement[:, remaining], mass)[0]
+            partner = remaining.pop(int(np.argmax(mac)))
+            b = -poles[partner].real
+            omega = np.sqrt(abs(a * b))
+            zeta = (a + b) / (2 * omega) if a > 0 and b > 0 else np.nan
+        else:
+            omega, zeta = abs(a), 1.0
+        entries.append((omega, zeta, 0.0, displacement[:, index], False))
+    entries += [(0.0, np.nan, 0.0, displacement[:, i], True) for i in np.flatnonzero(zero)][
+        : max(0, n - len(entries))
+    ]
+    entries.sort(key=lambda entry: entry[0])
+    shapes = np.array([entry[3] for entry in entries]).T.reshape(n, len(entries))
+    largest = np.argmax(np.abs(shapes), axis=0)
+    phase = shapes[largest, np.arange(shapes.shape[1])]
+    shapes = shapes / np.where(np.abs(phase) > 0, phase / np.abs(phase), 1.0)
+    real_shapes = shapes.real
+    return ModalResult(
+        dofs=system.dofs,
+        frequencies_hz=np.array([entry[0] for entry in entries]) / (2 * np.pi),
+        damping_ratios=np.array([entry[1] for entry in entries], dtype=float),
+        damped_frequencies_hz=np.array([entry[2] for entry in entries]) / (2 * np.pi),
+        shapes=real_shapes,
+        energy_shares=_energy_shares(mass, shapes),
+        complex_shapes=shapes,
+        poles=poles,
+        rigid_body=np.array([entry[4] for entry in entries], dtype=bool),
     )
 
 

@@ -1,0 +1,52 @@
+"""Railway vehicles: wheel-rail contact, hunting stability, running a line.
+
+* :mod:`ridecomfort.rail.contact` — Hertz ellipse, Kalker's linear creep coefficients,
+  Klingel's kinematic wavelength (pure functions);
+* :mod:`ridecomfort.rail.wheelset` — the ``wheel_rail_contact`` element kind (creep
+  damping ~ 1/speed: a model with it is assembled per speed);
+* :mod:`ridecomfort.rail.stability` — eigenvalues versus speed, hunting critical speed;
+* :mod:`ridecomfort.rail.track` — track files (irregularities and speed profile);
+* :mod:`ridecomfort.rail.line` — running a line: time simulation, ISO index (railway
+  seed eq. 4) and EN 12299 N_MV per section on floor and seat, the seat's improvement.
+"""
+
+from __future__ import annotations
+
+import importlib
+from typing import Any
+
+from ridecomfort.rail.contact import (
+    CreepCoefficients,
+    HertzContact,
+    creep_coefficients,
+    hertz_contact,
+    kalker_coefficients,
+    klingel_wavelength,
+)
+
+_LAZY = {
+    "critical_speed": "ridecomfort.rail.stability",
+    "CriticalSpeed": "ridecomfort.rail.stability",
+    "least_damping": "ridecomfort.rail.stability",
+    "read_track_csv": "ridecomfort.rail.track",
+    "Track": "ridecomfort.rail.track",
+    "run_line": "ridecomfort.rail.line",
+    "LineResult": "ridecomfort.rail.line",
+    "apply_transfer": "ridecomfort.rail.line",
+}
+
+__all__ = [
+    "CreepCoefficients",
+    "HertzContact",
+    "creep_coefficients",
+    "hertz_contact",
+    "kalker_coefficients",
+    "klingel_wavelength",
+    *_LAZY,
+]
+
+
+def __getattr__(name: str) -> Any:
+    if name in _LAZY:
+        return getattr(importlib.import_module(_LAZY[name]), name)
+    raise AttributeError(f"module 'ridecomfort.rail' has no attribute '{name}'")
