@@ -152,6 +152,7 @@ class Study:
     run: dict[str, Any]
     methods: dict[str, dict[str, Any]] = field(default_factory=dict)
     document: dict[str, Any] = field(default_factory=dict)
+    base: Path | None = None
 
     def evaluator(self):
         """The :class:`~ridecomfort.study.responses.Evaluator` of this study."""
@@ -159,7 +160,10 @@ class Study:
         from ridecomfort.study.responses import Evaluator
 
         batched = BatchedModel(self.model, self.space.parameters, self.space.parameter_bounds())
-        return Evaluator(batched, self.space, self.responses, self.cases, self.f)
+        evaluator = Evaluator(batched, self.space, self.responses, self.cases, self.f)
+        # processes and Dask workers rebuild the evaluator from the study document
+        evaluator.recipe = (self.document, self.source, self.base)
+        return evaluator
 
 
 def _table(document: dict, key: str, source: str) -> dict:

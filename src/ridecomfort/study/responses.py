@@ -224,6 +224,12 @@ class Evaluator:
             self._factors.append(kernel.input_factors(np.asarray(csd)))
         self._dofs = list(system.dofs)
 
+    def __reduce__(self):
+        recipe = getattr(self, "recipe", None)
+        if recipe is None:
+            raise TypeError("an Evaluator is sent to other processes through Study.evaluator()")
+        return (_rebuild, recipe)
+
     def slice(self, response: str) -> slice:
         return self._slices[response]
 
@@ -321,3 +327,9 @@ def check_channel(system, channel: str, source: str, field_name: str) -> None:
         raise ModelError(
             unknown("output channel", channel, system.outputs), source=source, field=field_name
         )
+
+
+def _rebuild(document, source, base):
+    from ridecomfort.study.files import parse_study
+
+    return parse_study(document, source, base).evaluator()
