@@ -179,6 +179,18 @@ def ride_comfort(
             "kind (seat_surface, seat_back, feet, floor, ...), point and axes",
             source=system.name,
         )
+    from ridecomfort.evaluate import iso2631
+
+    for name, (kind, axes) in system.positions.items():
+        rated = iso2631.POSITIONS[iso2631.position_kind(kind)]
+        unrated = [axis for axis in axes if axis not in rated]
+        if unrated:
+            raise ModelError(
+                f"positions.{name}: ISO 2631-1 gives no weighting for {', '.join(unrated)} at "
+                f"a {kind} position (it rates {', '.join(rated)} there); drop those axes - "
+                "their accelerations stay available as body outputs",
+                source=system.name,
+            )
     speeds = np.atleast_1d(np.asarray(speed, dtype=float))
     channels = {
         name: {axis: f"{name}.{axis}.acc" for axis in axes}

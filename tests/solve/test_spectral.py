@@ -164,3 +164,27 @@ def test_speed_outside_the_model_validity_is_refused():
     with pytest.raises(rc.ModelError, match="outside the model's validity"):
         rc.simulate(system, road, speed=70 / 3.6, duration=1.0, fs=200.0, seed=0)
     assert rc.random_response(system, road, 50 / 3.6).rms("seat.z.acc") > 0
+
+
+def test_a_band_wider_than_the_default_grid_is_clipped_to_it():
+    """The default grid spans the road's band; nothing is excited outside it."""
+    system = rc.load_model("quarter_truck_4dof").assemble()
+    spectra = rc.random_response(system, rc.excitation.ISO8608("C"), 5.0)
+    assert spectra.f[-1] < 80.0  # 2.83 cycles/m at 5 m/s: 14 Hz
+    wide = spectra.rms("seat.z.acc", band=(0.5, 80.0))
+    assert wide == pytest.approx(spectra.rms("seat.z.acc", band=(0.5, spectra.f[-1])))
+    assert spectra.rms("seat.z.acc", band=(50.0, 80.0)) == 0.0
+    user = rc.random_response(system, rc.excitation.ISO8608("C"), 5.0, f=spectra.f)
+    with pytest.raises(rc.ModelError, match="beyond the frequency grid"):
+        user.rms("seat.z.acc", band=(0.5, 80.0))
+
+
+def test_every_bundled_model_can_be_rated():
+    """Each bundled model's ISO 2631 positions use only axes the standard weights there."""
+    road = rc.excitation.ISO8608("B")
+    for name in rc.bundled_models():
+        system = rc.load_model(name).assemble()
+        if not system.positions or name.startswith("railway"):
+            continue  # the railway coach is rated along a line (rc.rail), not on a road
+        result = rc.ride_comfort(system, road, 15.0)
+        assert all(np.all(p.total_value > 0) for p in result.positions.values()), name

@@ -146,6 +146,8 @@ class SpectralResponse:
     auto_psd: NDArray[np.float64]
     cross_psd_matrix: NDArray[np.complex128] | None
     single_speed: bool
+    #: the default grid spans the excitation's whole band: outside it the spectra are zero
+    covers_excitation: bool = False
 
     def _index(self, channel: str) -> int:
         if channel not in self.outputs:
@@ -190,6 +192,14 @@ class SpectralResponse:
         """
         from ridecomfort.evaluate.iso2631 import rms_from_psd
 
+        if band is not None and self.covers_excitation:
+            # nothing is excited outside the default grid, so a wider band (0.5-80 Hz) is
+            # the band clipped to the grid
+            low, high = max(band[0], self.f[0]), min(band[1], self.f[-1])
+            if not low < high:
+                zero = np.zeros(self.speeds.size)
+                return 0.0 if self.single_speed else zero
+            band = (low, high)
         value = rms_from_psd(
             self.f, self.auto_psd[:, :, self._index(channel)], weighting=weighting, band=band
         )
@@ -279,4 +289,5 @@ def random_response(
         auto_psd=np.clip(auto, 0.0, None),
         cross_psd_matrix=cross_matrix,
         single_speed=np.ndim(speed) == 0,
+        covers_excitation=f is None,
     )
