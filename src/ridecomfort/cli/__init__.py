@@ -24,6 +24,7 @@ COMMANDS = (
     "describe",
     "study",
     "validate",
+    "rail",
     "report",
     "explore",
 )

@@ -1,0 +1,88 @@
+"""``ridecomfort rail MODEL --track ore-b176-low --speed 160km/h``: run a railway vehicle
+along a line and report the ISO index (railway seed eq. 4) and EN 12299 N_MV per section on
+the floor and the seat at each sensor, with the seat's improvement (seed Table 9)."""
+
+from __future__ import annotations
+
+from ridecomfort.cli._common import add_json_argument, add_model_argument, add_set_argument, load
+from ridecomfort.cli._output import print_json, print_table
+from ridecomfort.units import to_si
+
+
+def register(subparsers) -> None:
+    parser = subparsers.add_parser(
+        "rail", help="railway vehicle along a line: ISO index and N_MV per section, floor and seat"
+    )
+    add_model_argument(parser)
+    parser.add_argument(
+        "--track",
+        required=True,
+        metavar="FILE|ore-b176-low|ore-b176-high",
+        help="track file (distance, irregularities, optional speed) or ORE B176 spectra",
+    )
+    parser.add_argument("--speed", help="constant speed, e.g. 160km/h (default: the file's)")
+    parser.add_argument("--length", help="distance to run, e.g. 10km (default: file or section)")
+    parser.add_argument("--section", default="10 km", help="section length (default 10 km)")
+    parser.add_argument("--fs", type=float, default=500.0, help="sampling rate [Hz]")
+    parser.add_argument("--seed", type=int, default=0, help="seed of the ORE B176 realisation")
+    parser.add_argument(
+        "--bump-stops",
+        action="store_true",
+        help="integrate the nonlinear lateral bump stops (needs fs >= 10x the stiffest mode)",
+    )
+    add_set_argument(parser)
+    add_json_argument(parser)
+    parser.set_defaults(run=run)
+
+
+def run(args) -> int:
+    from ridecomfort.rail.line import run_line
+
+    model = load(args)
+    speed = None if args.speed is None else to_si(args.speed, "speed", field="--speed")
+    length = None if args.length is None else to_si(args.length, "length", field="--length")
+    result = run_line(
+        model,
+        args.track,
+        speed=speed,
+        length=length,
+        section_length=to_si(args.section, "length", field="--section"),
+        fs=args.fs,
+        seed=args.seed,
+        bump_stops=args.bump_stops,
+    )
+    if args.json:
+        print_json(result.to_dict())
+        return 0
+    print(
+        f"{model.name} on {args.track}: {result.simulated_seconds:g} s simulated in "
+        f"{result.wall_seconds:.3g} s ({result.simulated_seconds / result.wall_seconds:.0f}x "
+        f"real time), {result.solver}"
+    )
+    header = [
+        "section km",
+        "sensor",
+        "km/h",
+        "ISO floor",
+        "ISO seat",
+        "seat gain %",
+        "N_MV floor",
+        "N_MV seat",
+    ]
+    rows = [
+        [
+            f"{row['section_start_km']:g}-{row['section_end_km']:g}",
+            row["sensor"],
+            f"{row['speed_kmh']:.4g}",
+            row["floor_iso_index"],
+            row["seat_iso_index"],
+            f"{row['seat_improvement_percent']:.0f}",
+            row["floor_n_mv"],
+            row["seat_n_mv"],
+        ]
+        for row in result.rows()
+    ]
+    print_table(header, rows, digits=3)
+    for note in result.notes:
+        print(f"note: {note}")
+    return 0

@@ -1,0 +1,313 @@
+"""Running a railway vehicle along a line: ISO index and N_MV per section, floor and seat.
+
+:func:`run_line` realises the track irregularities at the model's wheel-rail inputs over the
+whole run (one realisation, so sections join seamlessly), then simulates it section by
+section: each section's system is assembled at that section's mean speed (creep damping
+depends on speed; with a :class:`~ridecomfort.excitation.SpeedProfile` the speed is taken
+constant over a section, an approximation stated in the result) and starts ``lead_in``
+seconds before the section so that its start is free of the transient from rest (the first
+section's first ``lead_in`` seconds are left out of the statistics).
+
+For each floor sensor (a ``[positions.*]`` of kind ``floor`` with axes x, y, z) and each
+seat (``[transfer_outputs.*]`` whose ``of`` is a floor sensor's acceleration, the seed's
+measured floor-to-seat transfer functions), per section:
+
+* the railway seed's ISO index, its eq. 4 (:func:`ridecomfort.evaluate.railway.iso_index`,
+  5 s windows), averaged over the section as its Table 9;
+* EN 12299 N_MV (:func:`ridecomfort.evaluate.en12299.mean_comfort`); on a seat this is the
+  floor formula applied to the seat accelerations (EN 12299's seated index N_VA needs a
+  seat back);
+* the seat's improvement ``100 (floor - seat) / floor`` [%], as the seed's Table 9.
+
+The seat transfer functions are applied to the simulated floor accelerations in the
+frequency domain (zero-padded FFT of each section's record): the seat's mass (150 kg) is
+neglected beside the carbody's, which is what the seed's force element on a 50 t coach
+amounts to.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, replace
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ridecomfort.errors import ModelError
+from ridecomfort.evaluate.en12299 import mean_comfort
+from ridecomfort.evaluate.railway import SECTION_LENGTH, WINDOW, iso_index
+
+AXES = ("x", "y", "z")
+
+
+def apply_transfer(signal: NDArray, fs: float, transfer, pad: float = 5.0) -> NDArray:
+    """Filter a record by a tabulated transfer function ``T(f)`` (zero-padded FFT).
+
+    Parameters
+    ----------
+    signal
+        Input record, 1-D. [any unit]
+    fs
+        Sampling rate. [Hz]
+    transfer
+        Callable ``T(f) -> complex`` (a ``TransferOutput``), covering 0 to ``fs/2``.
+    pad
+        Zeros appended before the FFT, so the response's tail does not wrap round. [s]
+    """
+    signal = np.asarray(signal, dtype=float)
+    n = signal.size + int(math.ceil(pad * fs))
+    f = np.fft.rfftfreq(n, 1.0 / fs)
+    spectrum = np.fft.rfft(signal, n) * transfer(f)
+    return np.fft.irfft(spectrum, n)[: signal.size]
+
+
+@dataclass(frozen=True)
+class SectionResult:
+    """One sensor over one section (values [m/s^2] except N_MV [-] and percentages)."""
+
+    start: float
+    end: float
+    sensor: str
+    speed: float
+    floor_iso: float
+    seat_iso: float
+    improvement_percent: float
+    floor_nmv: float
+    seat_nmv: float
+
+    def to_dict(self) -> dict:
+        return {
+            "section_start_km": self.start / 1000.0,
+            "section_end_km": self.end / 1000.0,
+            "sensor": self.sensor,
+            "speed_kmh": self.speed * 3.6,
+            "floor_iso_index": self.floor_iso,
+            "seat_iso_index": self.seat_iso,
+            "seat_improvement_percent": self.improvement_percent,
+            "floor_n_mv": self.floor_nmv,
+            "seat_n_mv": self.seat_nmv,
+        }
+
+
+@dataclass(frozen=True)
+class LineResult:
+    """Result of :func:`run_line`: a row per section and sensor, and how it was run."""
+
+    sections: tuple[SectionResult, ...]
+    simulated_seconds: float
+    wall_seconds: float
+    fs: float
+    solver: str
+    notes: tuple[str, ...] = field(default_factory=tuple)
+
+    def rows(self) -> list[dict]:
+        return [section.to_dict() for section in self.sections]
+
+    def to_dict(self) -> dict:
+        return {
+            "simulated_seconds": self.simulated_seconds,
+            "wall_seconds": self.wall_seconds,
+            "real_time_factor": self.simulated_seconds / max(self.wall_seconds, 1e-12),
+            "fs": self.fs,
+            "solver": self.solver,
+            "sections": self.rows(),
+            "notes": list(self.notes),
+        }
+
+    def value(self, sensor: str, key: str, section: int = 0) -> float:
+        """A section's value for a sensor, e.g. ``value("ground_middle", "seat_iso")``."""
+        rows = [s for s in self.sections if s.sensor == sensor]
+        if not rows:
+            raise ModelError(
+                f"no sensor '{sensor}'; have {sorted({s.sensor for s in self.sections})}"
+            )
+        return float(getattr(rows[section], key))
+
+
+def sensors_of(system) -> dict[str, dict[str, str | None]]:
+    """Floor sensors and their seats: ``{sensor: {"x": seat output or None, ...}}``."""
+    sensors = {}
+    for name, (kind, axes) in system.positions.items():
+        if kind == "floor" and all(axis in axes for axis in AXES):
+            label = name.removeprefix("floor_")
+            seats = {axis: None for axis in AXES}
+            for seat, transfer in system.transfer_outputs.items():
+                for axis in AXES:
+                    if transfer.of == f"{name}.{axis}.acc":
+                        seats[axis] = seat
+            sensors[label] = {"position": name, **seats}
+    if not sensors:
+        raise ModelError(
+            "the model has no floor sensor: add [positions.NAME] with kind = 'floor' and "
+            "axes = ['x', 'y', 'z']",
+            source=system.name,
+        )
+    return sensors
+
+
+def _excitation(track: Any):
+    from ridecomfort.excitation import ORE_B176
+
+    if isinstance(track, str):
+        levels = {"ore-b176-low": "low", "ore-b176-high": "high"}
+        if track in levels:
+            return ORE_B176(levels[track]), None
+        from ridecomfort.rail.track import read_track_csv
+
+        track = read_track_csv(track)
+    if hasattr(track, "rails"):
+        return track.rails, track
+    return track, None
+
+
+def run_line(
+    model,
+    track: Any,
+    speed: Any = None,
+    length: float | None = None,
+    section_length: float = SECTION_LENGTH,
+    fs: float = 500.0,
+    seed: int = 0,
+    bump_stops: bool = False,
+    lead_in: float = 10.0,
+) -> LineResult:
+    """Run a railway model along a line and rate each section (module notes).
+
+    Parameters
+    ----------
+    model
+        A :class:`ridecomfort.Model` with wheel-rail contact and floor sensors.
+    track
+        ``"ore-b176-low"``, ``"ore-b176-high"``, an ``rc.excitation.ORE_B176``, a track
+        file path or a :class:`~ridecomfort.rail.track.Track`.
+    speed
+        Constant speed [m/s] or a ``SpeedProfile``; None takes the track file's profile.
+    length
+        Distance to run [m]; default: the track file's length, or one section.
+    section_length
+        Section length [m] (10 km in the seed's Table 9).
+    fs
+        Sampling rate [Hz]; must carry the track's wavelengths at speed (the excitation
+        says so) and, with bump stops, 10 steps per period of the stiffest mode.
+    seed
+        Seed of a random track realisation.
+    bump_stops
+        Integrate the nonlinear model (lateral bump stops); otherwise their linear tangent
+        (no contact within the clearance) with the exact linear solver.
+    lead_in
+        Simulated time before each section, discarded. [s]
+    """
+    import time
+
+    from ridecomfort.excitation import SpeedProfile
+    from ridecomfort.solve.simulate import simulate
+    from ridecomfort.solve.spectral import excitation_inputs
+
+    started = time.perf_counter()
+    excitation, track_file = _excitation(track)
+    if speed is None:
+        if track_file is None or track_file.speed is None:
+            raise ModelError("give a speed (the track has no speed profile)", field="speed")
+        speed = track_file.speed
+    if not isinstance(speed, SpeedProfile):
+        speed = float(speed)
+        if not speed > 0:
+            raise ModelError(f"speed must be positive, got {speed!r}", field="speed")
+    reference = model.assemble(speed=speed if isinstance(speed, float) else None)
+    if length is None:
+        # a track file is run until the rearmost wheel's rail ends: its length less the
+        # vehicle's span of inputs
+        span = float(np.ptp(reference.input_positions[:, 0]))
+        if track_file is not None:
+            length = track_file.length - span
+        elif isinstance(speed, SpeedProfile):
+            length = speed.length
+        else:
+            length = float(section_length)
+    length = float(length)
+    if not (length > 0 and section_length > 0):
+        raise ModelError("length and section length must be positive", field="section")
+    sensors = sensors_of(reference)
+    channels = [f"{info['position']}.{axis}.acc" for info in sensors.values() for axis in AXES]
+    if isinstance(speed, SpeedProfile):
+        times = np.concatenate(([0.0], np.cumsum(speed._segment_times())))
+        duration = float(np.interp(length, speed.distance - speed.distance[0], times))
+    else:
+        duration = length / speed
+    signals = excitation.realise(excitation_inputs(reference), speed, duration, fs, seed=seed)
+    t, distance = signals.t, signals.distance
+    cache: dict[float, Any] = {}
+    sections, notes, solver = [], [], ""
+    if isinstance(speed, SpeedProfile):
+        notes.append("speed varies: each section is assembled at its mean speed")
+    n_sections = int(math.ceil(length / section_length - 1e-9))
+    for index in range(n_sections):
+        start_s, end_s = index * section_length, min((index + 1) * section_length, length)
+        inside = (distance >= start_s) & (distance <= end_s)
+        i0, i1 = int(np.argmax(inside)), int(len(inside) - np.argmax(inside[::-1]))
+        lead = int(round(lead_in * fs))
+        j0 = max(0, i0 - lead)
+        keep = i0 - j0 if j0 > 0 else min(lead, max(i1 - i0 - int(WINDOW * fs), 0))
+        section_speed = round(float(np.mean(signals.speed[i0:i1])), 3)
+        if section_speed not in cache:
+            system = model.assemble(speed=section_speed)
+            system = replace(system if bump_stops else system.linearised(), transfer_outputs={})
+            cache[section_speed] = system
+        system = cache[section_speed]
+        part = replace(
+            signals,
+            t=t[j0:i1] - t[j0],
+            displacement=signals.displacement[:, j0:i1],
+            velocity=signals.velocity[:, j0:i1],
+            distance=distance[j0:i1],
+            speed=signals.speed[j0:i1],
+        )
+        response = simulate(
+            system, part, fs=fs, outputs=channels, method="nonlinear" if bump_stops else "linear"
+        )
+        solver = response.solver
+        for label, info in sensors.items():
+            floor = {axis: response[f"{info['position']}.{axis}.acc"][keep:] for axis in AXES}
+            seat = {}
+            for axis in AXES:
+                name = info[axis]
+                if name is None:
+                    seat[axis] = floor[axis]
+                    continue
+                full = apply_transfer(
+                    response[f"{info['position']}.{axis}.acc"],
+                    fs,
+                    reference.transfer_outputs[name],
+                )
+                seat[axis] = full[keep:]
+            if floor["x"].size < WINDOW * fs:
+                raise ModelError(
+                    f"section {index + 1} is shorter than one {WINDOW:g} s window",
+                    field="section",
+                )
+            floor_iso = float(np.mean(iso_index(floor["x"], floor["y"], floor["z"], fs).index))
+            seat_iso = float(np.mean(iso_index(seat["x"], seat["y"], seat["z"], fs).index))
+            sections.append(
+                SectionResult(
+                    start=start_s,
+                    end=end_s,
+                    sensor=label,
+                    speed=section_speed,
+                    floor_iso=floor_iso,
+                    seat_iso=seat_iso,
+                    improvement_percent=100.0 * (floor_iso - seat_iso) / floor_iso,
+                    floor_nmv=mean_comfort(floor["x"], floor["y"], floor["z"], fs).index,
+                    seat_nmv=mean_comfort(seat["x"], seat["y"], seat["z"], fs).index,
+                )
+            )
+    if any(info[axis] is None for info in sensors.values() for axis in AXES):
+        notes.append("sensors without a seat transfer function: seat = floor there")
+    return LineResult(
+        sections=tuple(sections),
+        simulated_seconds=float(t[-1]),
+        wall_seconds=time.perf_counter() - started,
+        fs=float(fs),
+        solver=solver,
+        notes=tuple(notes),
+    )
