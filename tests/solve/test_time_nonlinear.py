@@ -317,10 +317,12 @@ def test_law_slopes_are_the_derivatives_of_the_forces():
     laws = [
         TableLaw(np.array([-1.0, 0.0, 1.0]), np.array([-50.0, 0.0, 300.0]), 1.5),
         FrictionLaw(40.0, 1e-3),
-        BumpStopLaw(0.01, 1e5, 200.0, "both"),
+        BumpStopLaw(
+            0.01, np.array([0.0, 0.005, 0.02]), np.array([0.0, 200.0, 2000.0]), 200.0, "both"
+        ),
         LiftOffLaw(2e5, 100.0),
     ]
-    points = [(0.003, 0.4), (-0.02, -0.0004), (0.015, 0.2), (0.02, 0.1)]
+    points = [(0.003, 0.4), (-0.02, -0.0004), (-0.018, 0.2), (0.02, 0.1)]
     for law, (delta, rate) in zip(laws, points, strict=True):
         static = -0.01
         _, k_tangent, c_tangent = law.scalar(delta, rate, static)
@@ -333,3 +335,75 @@ def test_law_slopes_are_the_derivatives_of_the_forces():
         ) / (2 * step)
         assert k_tangent == pytest.approx(dk, rel=1e-6, abs=1e-6)
         assert c_tangent == pytest.approx(dc, rel=1e-6, abs=1e-6)
+
+
+def test_bump_stop_curve_equals_the_linear_stop_for_a_straight_curve():
+    """A stop_curve through (0, 0) and (1 m, k) is the linear stop of stiffness k."""
+    stop = {
+        "kind": "bump_stop",
+        "a": {"body": "mass"},
+        "b": {"input": "road"},
+        "direction": "z",
+        "clearance": "10 mm",
+    }
+    linear = sdof({"stop": stop | {"stop_stiffness": 5e5}}, damping=50.0).assemble()
+    curved = sdof(
+        {
+            "stop": stop
+            | {
+                "stop_curve": {
+                    "penetration": [0.0, "5 mm", "1 m"],
+                    "force": [0.0, 2500.0, "500 kN"],
+                }
+            }
+        },
+        damping=50.0,
+    ).assemble()
+    signals = bump_signals(height=0.08, length=0.12, fs=2000.0)
+    a = rc.simulate(linear, signals, outputs=["stop.force"])["stop.force"]
+    b = rc.simulate(curved, signals, outputs=["stop.force"])["stop.force"]
+    assert np.abs(a).max() > 0
+    np.testing.assert_allclose(b, a, atol=1e-9 * np.abs(a).max())
+
+
+def test_progressive_stop_curve_pushes_harder_than_its_initial_slope():
+    law_document = {
+        "kind": "bump_stop",
+        "a": {"body": "mass"},
+        "b": {"input": "road"},
+        "direction": "z",
+        "clearance": 0.01,
+        "stop_curve": {"penetration": [0.0, 0.01, 0.02], "force": [0.0, 1e3, 5e3]},
+    }
+    system = sdof({"stop": law_document}).assemble()
+    law = system.nonlinear[0].law
+    assert law.scalar(-0.035, 0.0)[0] == pytest.approx(-(5e3 + 4e5 * 0.005))  # end slope
+    assert law.scalar(0.02, 0.0) == pytest.approx((1e3, 1e5, 0.0))
+    assert law.scalar(0.005, 0.0) == (0.0, 0.0, 0.0)  # inside the clearance
+
+
+@pytest.mark.parametrize(
+    ("stop", "words"),
+    [
+        (
+            {"stop_stiffness": 1e5, "stop_curve": {"penetration": [0, 1], "force": [0, 1]}},
+            "not both",
+        ),
+        ({}, "stop_stiffness"),
+        ({"stop_curve": {"penetration": [0.0, 0.01], "force": [10.0, 20.0]}}, "starts at contact"),
+        (
+            {"stop_curve": {"penetration": [0.0, 0.02, 0.01], "force": [0.0, 1.0, 2.0]}},
+            "must increase",
+        ),
+    ],
+)
+def test_bad_bump_stops(stop, words):
+    document = {
+        "kind": "bump_stop",
+        "a": {"body": "mass"},
+        "b": {"input": "road"},
+        "direction": "z",
+        "clearance": 0.01,
+    } | stop
+    with pytest.raises(rc.ModelError, match=words):
+        sdof({"stop": document})

@@ -20,8 +20,10 @@ Kinds (registered into :data:`ridecomfort.model.elements.ELEMENT_KINDS`):
     friction force grows linearly (a very stiff viscous law, not stick).
 ``bump_stop``
     Contact beyond a ``clearance`` [m] (railway seed: 18 mm lateral): force
-    ``stop_stiffness * penetration`` [N/m] (+ ``stop_damping * rate`` while in contact),
-    on ``side = "both" | "compression" | "extension"``.
+    ``stop_stiffness * penetration`` [N/m], or from a force-penetration curve
+    ``stop_curve = { penetration = [0, ...], force = [0, ...] }`` (linear between points,
+    end slope beyond), plus ``stop_damping * rate`` while in contact, on
+    ``side = "both" | "compression" | "extension"``.
 ``tyre``
     A radial tyre spring-damper that cannot pull: when the total (static + dynamic)
     force would be tensile, the contact force is zero (lift-off).
@@ -63,30 +65,39 @@ _EMPTY = np.zeros(0)
 def law_force(code, p0, p1, p2, p3, table_velocity, table_force, delta, rate, static):
     """Force of a law and its slopes: ``(F, dF/d delta, dF/d rate)``, plain floats.
 
-    Parameters by code: TABLE ``p0`` = scale; FRICTION ``p0`` = friction force [N], ``p1`` =
-    regularisation velocity [m/s]; BUMP_STOP ``p0`` = clearance [m], ``p1`` = stop
-    stiffness [N/m], ``p2`` = stop damping [N s/m], ``p3`` = side code (0 both,
-    1 compression, 2 extension); LIFT_OFF ``p0`` = k [N/m], ``p1`` = c [N s/m].
+    Parameters by code: TABLE ``p0`` = scale, the table is rate [m/s] -> force [N];
+    FRICTION ``p0`` = friction force [N], ``p1`` = regularisation velocity [m/s]; BUMP_STOP
+    ``p0`` = clearance [m], ``p2`` = stop damping [N s/m], ``p3`` = side code (0 both,
+    1 compression, 2 extension), the table is penetration [m] -> force [N]; LIFT_OFF
+    ``p0`` = k [N/m], ``p1`` = c [N s/m]. Tables are linear between points and extended
+    with their end slopes.
     ``static`` is the coordinate's static deflection [m] (used by LIFT_OFF).
     """
-    if code == TABLE:
+    if code == TABLE or code == BUMP_STOP:
+        # both read a curve: TABLE force(rate), BUMP_STOP force(penetration beyond clearance)
+        sign = 1.0
+        if code == TABLE:
+            abscissa = rate
+        elif p3 != 1 and delta > p0:
+            abscissa = delta - p0  # extension: tension resists it
+        elif p3 != 2 and delta < -p0:
+            abscissa, sign = -delta - p0, -1.0  # compression: pushes back
+        else:
+            return 0.0, 0.0, 0.0
         last = table_velocity.shape[0] - 2
         index = 0
-        while index < last and rate > table_velocity[index + 1]:
+        while index < last and abscissa > table_velocity[index + 1]:
             index += 1
-        v0, v1 = table_velocity[index], table_velocity[index + 1]
+        x0, x1 = table_velocity[index], table_velocity[index + 1]
         f0, f1 = table_force[index], table_force[index + 1]
-        slope = (f1 - f0) / (v1 - v0)
-        return p0 * (f0 + slope * (rate - v0)), 0.0, p0 * slope
+        slope = (f1 - f0) / (x1 - x0)  # linear between points, end slopes beyond
+        value = f0 + slope * (abscissa - x0)
+        if code == TABLE:
+            return p0 * value, 0.0, p0 * slope
+        return sign * value + p2 * rate, slope, p2
     if code == FRICTION:
         tanh = math.tanh(rate / p1)
         return p0 * tanh, 0.0, p0 * (1.0 - tanh * tanh) / p1
-    if code == BUMP_STOP:
-        if p3 != 1 and delta > p0:
-            return p1 * (delta - p0) + p2 * rate, p1, p2
-        if p3 != 2 and delta < -p0:
-            return p1 * (delta + p0) + p2 * rate, p1, p2
-        return 0.0, 0.0, 0.0
     # LIFT_OFF: cancel the linear force k delta + c rate when the total would pull
     linear = p0 * delta + p1 * rate
     if linear + p0 * static > 0.0:
@@ -160,20 +171,28 @@ class FrictionLaw(_Law):
 
 @dataclass(frozen=True, eq=False)
 class BumpStopLaw(_Law):
-    """Contact force beyond a clearance, on one or both sides."""
+    """Contact force beyond a clearance, on one or both sides, from a force-penetration
+    curve (a linear stop is the curve [0, 1 m] -> [0, k])."""
 
     clearance: float
-    stiffness: float
+    penetration: Array
+    curve_force: Array
     damping: float
     side: str
 
     def encoded(self):
         side = float(SIDE_CODES[self.side])
-        return BUMP_STOP, (self.clearance, self.stiffness, self.damping, side), _EMPTY, _EMPTY
+        return (
+            BUMP_STOP,
+            (self.clearance, 0.0, self.damping, side),
+            self.penetration,
+            self.curve_force,
+        )
 
     def describe(self) -> str:
         return (
-            f"bump stop beyond {self.clearance * 1000:g} mm ({self.side}), {self.stiffness:g} N/m"
+            f"bump stop beyond {self.clearance * 1000:g} mm ({self.side}), "
+            f"{len(self.penetration)}-point force-penetration curve"
         )
 
 
@@ -317,7 +336,7 @@ def parse_bump_stop(reader, name, table, path, context: ModelContext) -> Element
         path,
         context,
         "bump_stop",
-        ("clearance", "stop_stiffness", "stop_damping", "side"),
+        ("clearance", "stop_stiffness", "stop_curve", "stop_damping", "side"),
     )
     clearance = reader.quantity(
         table,
@@ -328,15 +347,39 @@ def parse_bump_stop(reader, name, table, path, context: ModelContext) -> Element
         path=path,
         minimum=0.0,
     )
-    stiffness = reader.quantity(
-        table,
-        "stop_stiffness",
-        "stiffness",
-        field_name=field_name,
-        parameter=f"{name}.stop_stiffness",
-        path=path,
-        positive=True,
-    )
+    if ("stop_stiffness" in table) == ("stop_curve" in table):
+        raise reader.error(
+            field_name,
+            "give the stop as 'stop_stiffness' (N/m) or as 'stop_curve = { penetration = "
+            "[...], force = [...] }' (force-penetration curve, railway seed Fig. 10), not both",
+        )
+    if "stop_stiffness" in table:
+        stiffness = reader.quantity(
+            table,
+            "stop_stiffness",
+            "stiffness",
+            field_name=field_name,
+            parameter=f"{name}.stop_stiffness",
+            path=path,
+            positive=True,
+        )
+        penetration, force = np.array([0.0, 1.0]), np.array([0.0, stiffness])
+    else:
+        curve_field = f"{field_name}.stop_curve"
+        curve = reader.table(table["stop_curve"], curve_field)
+        reader.check_keys(
+            curve, curve_field, ("penetration", "force"), required=("penetration", "force")
+        )
+        penetration = _quantities(reader, curve, "penetration", "length", curve_field)
+        force = _quantities(reader, curve, "force", "force", curve_field)
+        if len(penetration) != len(force):
+            raise reader.error(curve_field, "penetration and force need the same length")
+        if penetration[0] != 0.0 or force[0] != 0.0:
+            raise reader.error(
+                curve_field, "the curve starts at contact: penetration 0 with force 0"
+            )
+        if np.any(np.diff(penetration) <= 0) or np.any(np.diff(force) < 0):
+            raise reader.error(curve_field, "penetration must increase and force must not decrease")
     damping = reader.quantity(
         table,
         "stop_damping",
@@ -350,7 +393,7 @@ def parse_bump_stop(reader, name, table, path, context: ModelContext) -> Element
     side = table.get("side", "both")
     if side not in BUMP_STOP_SIDES:
         raise reader.error(f"{field_name}.side", unknown("side", str(side), BUMP_STOP_SIDES))
-    law = BumpStopLaw(clearance, stiffness, damping, side)
+    law = BumpStopLaw(clearance, penetration, force, damping, side)
     return Element(name, "bump_stop", (DeflectionCoordinate("", a, b, direction, k, c, law=law),))
 
 
