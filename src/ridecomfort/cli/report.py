@@ -52,7 +52,9 @@ def run(args) -> int:
     if road not in tuple("ABCDEFGH"):
         raise ModelError(f"--road expects an ISO 8608 class A..H, got '{args.road}'")
     study = read_study(args.study) if args.study else None
-    command = "ridecomfort " + " ".join(shlex.quote(a) for a in sys.argv[1:]) if sys.argv else ""
+    # the command line for reproduction, when run as the ridecomfort program (not in-process)
+    from_program = bool(sys.argv) and sys.argv[0].endswith("ridecomfort")
+    command = "ridecomfort " + shlex.join(sys.argv[1:]) if from_program else ""
     path = write_report(
         model,
         args.out,

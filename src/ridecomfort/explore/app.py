@@ -37,10 +37,9 @@ def fmt(value, digits: int = 4) -> str:
 def short(value: float) -> str:
     """A slider mark: ``14500`` -> ``14.5k``, ``1.2e6`` -> ``1.2M``, ``0.35`` -> ``0.35``."""
     magnitude = abs(value)
-    for scale, suffix in ((1e9, "G"), (1e6, "M"), (1e4, "k")):
+    for scale, suffix in ((1e9, "G"), (1e6, "M"), (1e3, "k")):
         if magnitude >= scale:
-            factor = scale if suffix != "k" else 1e3
-            return f"{value / factor:.3g}{suffix}"
+            return f"{value / scale:.3g}{suffix}"
     return f"{value:.3g}"
 
 
@@ -271,7 +270,7 @@ def build_app(
     from dash import ALL, Dash, Input, Output, State, dcc, html, no_update
 
     save_dir = Path(save_dir)
-    channel0 = next(iter(explorer.channels))
+    channel0 = explorer.default_channel
     app = Dash(
         __name__,
         title=f"ridecomfort explore: {explorer.model.name}",
@@ -496,6 +495,9 @@ def serve(
     save_dir: str | Path = ".",
 ) -> None:
     """Run the explorer on http://127.0.0.1:PORT until interrupted."""
+    import logging
+
     app = build_app(explorer, road=road, speed_kmh=speed_kmh, save_dir=save_dir)
+    logging.getLogger("werkzeug").setLevel(logging.WARNING)  # not a line per slider move
     print(f"ridecomfort explore: http://127.0.0.1:{port}/  (Ctrl-C stops)", flush=True)
     app.run(host="127.0.0.1", port=port, debug=False)

@@ -222,6 +222,14 @@ class Explorer:
         self._baseline = lru_cache(maxsize=64)(self._evaluate_baseline)
 
     @property
+    def default_channel(self) -> str:
+        """The channel the curves start on: a seat surface's vertical axis if there is one."""
+        for channel, (position, axis, _) in self.channels.items():
+            if self.system.positions[position][0] == "seat_surface" and axis == "z":
+                return channel
+        return next(iter(self.channels))
+
+    @property
     def baseline_values(self) -> dict[str, float]:
         """Slider values of the baseline design [SI]."""
         return {s.name: s.baseline for s in self.sliders}

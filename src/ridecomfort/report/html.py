@@ -438,7 +438,7 @@ def _study_section(study: StudySection, figures: dict[str, bytes]) -> str:
             )
             parts.append(f'<div class="pair">{chart}{cells}</div>')
     if study.surfaces:
-        parts.append("<h3>Response surfaces</h3>")
+        parts.append('<h3 id="study-surfaces">Response surfaces</h3>')
         for index, surface in enumerate(study.surfaces):
             key = f"surface_{index}"
             if key in figures:
@@ -452,7 +452,7 @@ def _study_section(study: StudySection, figures: dict[str, bytes]) -> str:
                     )
                 )
     if study.pareto:
-        parts.append("<h3>Pareto front</h3>")
+        parts.append('<h3 id="study-pareto">Pareto front</h3>')
         if "pareto" in figures:
             parts.append(
                 image(
