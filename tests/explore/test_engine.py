@@ -1,0 +1,164 @@
+"""The explorer's computation, without a browser: sliders, ratings, latency, saving."""
+
+from __future__ import annotations
+
+import statistics
+import time
+
+import numpy as np
+import pytest
+
+import ridecomfort as rc
+from ridecomfort.errors import ModelError
+from ridecomfort.explore.app import build_app, comfort_rows, short
+from ridecomfort.explore.engine import Explorer, default_parameters, parse_params
+from ridecomfort.report.content import ratable_system
+
+
+@pytest.fixture(scope="module")
+def quarter():
+    model = rc.load_model("quarter_truck_4dof")
+    return Explorer(model, parse_params(model, "seat_suspension.k,seat_suspension.c"))
+
+
+@pytest.fixture(scope="module")
+def truck():
+    model = rc.load_model("truck_3axle_24dof")
+    return Explorer(model, parse_params(model, None))
+
+
+def test_default_sliders_are_seat_then_cab_stiffness_and_damping_at_half_span():
+    model = rc.load_model("truck_3axle_24dof")
+    names = default_parameters(model)
+    assert names[:2] == ["seat_suspension.k", "seat_suspension.c"]
+    assert all(name.startswith("cab") for name in names[2:])
+    slider = parse_params(model, None)[0]
+    assert (slider.lower, slider.upper) == pytest.approx(
+        (0.5 * slider.baseline, 1.5 * slider.baseline)
+    )
+    assert slider.unit == "N/m"
+
+
+def test_bounds_with_units_from_the_command():
+    model = rc.load_model("quarter_truck_4dof")
+    (slider,) = parse_params(model, "seat_suspension.k=15N/mm:45 N/mm")
+    assert (slider.lower, slider.upper) == pytest.approx((15e3, 45e3))
+
+
+@pytest.mark.parametrize(
+    ("text", "message"),
+    [
+        ("seat_suspension.kk", "seat_suspension.k"),  # names the nearest valid parameter
+        ("seat_suspension.k=40N/mm:50N/mm", "baseline"),  # 29 N/mm is outside
+        ("seat_suspension.k=50N/mm:20N/mm", "lower < upper"),
+        ("seat_suspension.k=20N/mm", "LOWER:UPPER"),
+        ("seat_suspension.k=1kg:2kg", "seat_suspension.k"),  # wrong dimension
+    ],
+)
+def test_bad_params_are_refused_with_the_reason(text, message):
+    model = rc.load_model("quarter_truck_4dof")
+    with pytest.raises(ModelError, match=message.replace("(", r"\(")):
+        parse_params(model, text)
+
+
+def test_baseline_agrees_with_ride_comfort_on_its_resolving_grid(quarter, truck):
+    """The explorer's fixed 0.5-80 Hz grid rates as rc.ride_comfort's default grid does."""
+    for explorer in (quarter, truck):
+        system, _ = ratable_system(explorer.model.assemble())
+        reference = rc.ride_comfort(system, rc.excitation.ISO8608("C"), 60 / 3.6)
+        snapshot = explorer.evaluate(
+            {}, "C", 60.0, next(iter(explorer.channels)), explorer.inputs[0]
+        )
+        for row, expected in zip(snapshot.rows, reference.rows(), strict=True):
+            # 0.5 %: the grids differ (fixed 800 points vs refined around every mode) and
+            # the band edges (0.5 and 80 Hz) cut the integral where the weightings are small
+            assert row["total_value"] == pytest.approx(expected["total_value"], rel=5e-3)
+
+
+def test_superposed_design_equals_the_reassembled_model(truck):
+    """Slider values applied to the baseline matrices give what with_parameters gives."""
+    values = {s.name: s.lower + 0.3 * (s.upper - s.lower) for s in truck.sliders}
+    fast = truck.system_for(values)
+    exact, _ = ratable_system(truck.model.with_parameters(values).assemble())
+    for name in ("M", "C", "K", "input_stiffness", "input_damping"):
+        np.testing.assert_allclose(
+            getattr(fast, name),
+            getattr(exact, name),
+            rtol=1e-9,
+            atol=1e-9 * np.abs(getattr(exact, name)).max(),
+        )
+
+
+def test_a_stiffer_seat_changes_the_seat_rating_as_the_model_says(quarter):
+    upper = quarter.sliders[0].upper
+    snapshot = quarter.evaluate(
+        {"seat_suspension.k": upper}, "C", 60.0, "driver_seat.z.acc", "road"
+    )
+    model = quarter.model.with_parameters({"seat_suspension.k": upper})
+    expected = rc.ride_comfort(model.assemble(), rc.excitation.ISO8608("C"), 60 / 3.6, f=quarter.f)
+    assert snapshot.rows[0]["total_value"] == pytest.approx(
+        expected.rows()[0]["total_value"], rel=1e-12
+    )
+    rows = comfort_rows(snapshot, quarter.baseline("C", 60.0, "driver_seat.z.acc", "road"))
+    seat = rows[0]
+    assert seat["change_percent"] == pytest.approx(100 * (seat["current"] / seat["baseline"] - 1.0))
+    assert seat["change_percent"] != pytest.approx(0.0, abs=0.1)
+
+
+def test_transmissibility_is_the_displacement_ratio_and_psd_positive(quarter):
+    """|a_out/a_in| from the acceleration FRF equals |x_out/x_in| of the displacement FRF."""
+    snapshot = quarter.evaluate({}, "C", 60.0, "driver_seat.z.acc", "road")
+    frf = rc.frequency_response(
+        quarter.system, snapshot.f, inputs=["road"], outputs=["driver_seat.z.disp"]
+    )
+    np.testing.assert_allclose(snapshot.transmissibility, np.abs(frf.H[:, 0, 0]), rtol=1e-8)
+    assert np.all(snapshot.psd[snapshot.f < 20] > 0)
+
+
+def test_truck_update_under_200_ms(truck):
+    """Issue 9: a slider move must re-rate the 24-DOF truck in under 200 ms (server side)."""
+    slider = truck.sliders[0]
+    channel = "driver_seat.z.acc"
+    truck.evaluate({}, "C", 60.0, channel, truck.inputs[0])  # warm-up (imports, caches)
+    times = []
+    for i in range(8):
+        start = time.perf_counter()
+        truck.evaluate(
+            {slider.name: slider.baseline * (1 + 0.05 * i)}, "C", 60.0, channel, truck.inputs[0]
+        )
+        times.append(1e3 * (time.perf_counter() - start))
+    assert statistics.median(times) < 200.0
+
+
+def test_save_writes_a_loadable_model_with_the_slider_values(quarter, tmp_path):
+    path = tmp_path / "design.toml"
+    quarter.save({"seat_suspension.c": 1200.0}, path)
+    saved = rc.load_model(path)
+    assert saved.parameters["seat_suspension.c"] == pytest.approx(1200.0)
+    assert saved.parameters["seat_suspension.k"] == pytest.approx(29000.0)
+
+
+def test_unknown_slider_and_channel_are_refused(quarter):
+    with pytest.raises(ModelError, match="slider parameter"):
+        quarter.design({"tyre.k": 1.0})
+    with pytest.raises(ModelError, match="channel"):
+        quarter.evaluate({}, "C", 60.0, "seat.z.acc", "road")
+
+
+def test_curves_start_on_the_seat(truck):
+    assert truck.default_channel == "driver_seat.z.acc"
+
+
+def test_marks_are_short():
+    assert short(14500.0) == "14.5k"
+    assert short(1500.0) == "1.5k"
+    assert short(500.0) == "500"
+    assert short(1.35e6) == "1.35M"
+    assert short(0.35) == "0.35"
+
+
+def test_app_layout_has_a_slider_per_parameter_and_escapes_nothing_by_hand(quarter):
+    app = build_app(quarter)
+    layout = str(app.layout)
+    assert layout.count("'type': 'param'") == len(quarter.sliders)
+    assert "seat_suspension.k [N/m]" in layout
