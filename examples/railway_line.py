@@ -1,0 +1,41 @@
+"""Run the double-deck coach along a line and print the seed's Table 9 layout per section.
+
+The railway seed (Bosso, Gugliotta & Zampieri) ran its coach over 78 km of measured track
+and averaged the ISO index (its eq. 4) per 10 km on floor and seat. Here: 20 km of ORE B176
+low-level irregularities at 160 km/h, two 10 km sections, then the coach's hunting critical
+speed and the seat's effect. The seat table shipped with the model is ILLUSTRATIVE (the
+shape of the seed's Figure 15), so the seat column is not the seed's measured seat.
+
+Run: .venv/bin/python examples/railway_line.py
+"""
+
+from __future__ import annotations
+
+import ridecomfort as rc
+from ridecomfort.rail.line import run_line
+from ridecomfort.rail.stability import critical_speed
+
+
+def main() -> None:
+    model = rc.load_model("railway_coach_double_deck")
+    result = run_line(model, "ore-b176-low", speed=160 / 3.6, length=20_000.0, seed=1)
+    print(
+        f"{result.simulated_seconds:.0f} s simulated in {result.wall_seconds:.1f} s "
+        f"({result.simulated_seconds / result.wall_seconds:.0f}x real time)"
+    )
+    print(f"{'section':>10}  {'sensor':14}  {'floor':>7}  {'seat':>7}  {'delta %':>7}  N_MV")
+    for row in result.rows():
+        print(
+            f"{row['section_start_km']:4.0f}-{row['section_end_km']:<4.0f}km  {row['sensor']:14}  "
+            f"{row['floor_iso_index']:7.4f}  {row['seat_iso_index']:7.4f}  "
+            f"{row['seat_improvement_percent']:7.0f}  {row['floor_n_mv']:.2f}"
+        )
+    hunting = critical_speed(model, 20.0, 120.0, points=12, tolerance=0.5)
+    print(
+        f"linear hunting critical speed {hunting.speed_kmh:.0f} km/h "
+        f"({hunting.frequency_hz:.1f} Hz) at conicity 0.15"
+    )
+
+
+if __name__ == "__main__":
+    main()
