@@ -58,7 +58,7 @@ AFFINE_TOLERANCE = 1e-9
 #: direct solve (as ``solve.frequency.AUTO_CHECK_TOLERANCE``)
 MODAL_CHECK_TOLERANCE = 1e-7
 #: bytes of the largest complex work array of one inner chunk of designs
-CHUNK_BYTES = 48 * 2**20
+CHUNK_BYTES = 4 * 2**20
 
 
 def _arrays(system) -> dict[str, Array]:
@@ -391,8 +391,13 @@ def output_psd(
     for start in range(0, n_designs, per_chunk):
         stop = min(start + per_chunk, n_designs)
         with np.errstate(all="ignore"):
-            r = 1.0 / (jw[None, :, None] - poles[start:stop, None, :])  # (d, F, 2n)
-            h2 = (r @ t[start:stop]).reshape(stop - start, f.size, n_out, 2, n_in)
+            pairs = _conjugate_pairs(poles[start:stop], t[start:stop])
+            if pairs is None:
+                r = 1.0 / (jw[None, :, None] - poles[start:stop, None, :])  # (d, F, 2n)
+                products = r @ t[start:stop]
+            else:
+                products = _paired_products(omega, *pairs)
+            h2 = products.reshape(stop - start, f.size, n_out, 2, n_in)
             h = (
                 h2[:, :, :, 0]
                 + jw[None, :, None, None] * h2[:, :, :, 1]
@@ -416,6 +421,56 @@ def output_psd(
         reason[d] = "solver error: non-finite response (singular dynamic stiffness)"
     psd[~ok] = np.nan
     return psd, poles_all, ok, reason
+
+
+def _conjugate_pairs(poles: NDArray[np.complex128], terms: NDArray[np.complex128]):
+    """The upper pole of each conjugate pair and its residue terms, or ``None``.
+
+    A real system's poles come in conjugate pairs with conjugate residue terms, so the two
+    resolvent terms of a pair add up to one real-coefficient second-order term (see
+    :func:`_paired_products`). ``None`` when some design has real (overdamped) poles, or
+    the pairing is not clean; the caller then sums the poles one by one.
+    """
+    n_designs, n_poles = poles.shape
+    if n_poles % 2:
+        return None
+    order = np.argsort(-poles.imag, axis=1, kind="stable")
+    sorted_poles = np.take_along_axis(poles, order, axis=1)
+    upper, lower = sorted_poles[:, : n_poles // 2], sorted_poles[:, n_poles // 2 :][:, ::-1]
+    scale = np.maximum(np.abs(upper), 1e-300)
+    if np.any(upper.imag <= 1e-9 * scale) or np.any(np.abs(lower - np.conj(upper)) > 1e-9 * scale):
+        return None
+    sorted_terms = np.take_along_axis(terms, order[:, :, None], axis=1)
+    upper_terms = sorted_terms[:, : n_poles // 2]
+    lower_terms = sorted_terms[:, n_poles // 2 :][:, ::-1]
+    term_scale = np.maximum(np.abs(upper_terms).max(), 1e-300)
+    if np.abs(lower_terms - np.conj(upper_terms)).max() > 1e-7 * term_scale:
+        return None
+    return upper, upper_terms
+
+
+def _paired_products(omega: Array, upper: NDArray[np.complex128], terms: NDArray[np.complex128]):
+    """``sum_k t_k / (j w - p_k)`` over all poles from the upper pole of each pair:
+
+    .. math:: \\frac{t}{s - p} + \\frac{\\bar t}{s - \\bar p}
+              = \\frac{2\\,\\mathrm{Re}(t)\\, s - 2\\,\\mathrm{Re}(t \\bar p)}
+                     {s^2 - 2\\,\\mathrm{Re}(p)\\, s + |p|^2},\\quad s = j\\omega
+
+    Half the complex divisions of the pole-by-pole sum, in real arithmetic.
+    Returns (d, F, n_columns), like ``resolvent @ terms``.
+    """
+    w = omega[None, :, None]
+    real_part = (np.abs(upper) ** 2)[:, None, :] - w * w  # |p|^2 - w^2
+    imaginary_part = -2.0 * upper.real[:, None, :] * w  # -2 Re(p) w
+    magnitude = 1.0 / (real_part * real_part + imaginary_part * imaginary_part)
+    g_real = real_part * magnitude  # 1 / denominator, real and imaginary parts
+    g_imag = -imaginary_part * magnitude
+    constant = -2.0 * (terms * np.conj(upper)[:, :, None]).real  # (d, P, c)
+    slope = 2.0 * terms.real  # times s = j w
+    w_column = omega[None, :, None]
+    real_sum = g_real @ constant - w_column * (g_imag @ slope)
+    imaginary_sum = g_imag @ constant + w_column * (g_real @ slope)
+    return real_sum + 1j * imaginary_sum
 
 
 def _one(sub: Matrices, d: int) -> Matrices:
