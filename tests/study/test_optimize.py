@@ -141,3 +141,30 @@ SEAT_STUDY = {
     "solver": {"points": 400},
     "optimize": {},
 }
+
+
+@pytest.mark.parametrize("algorithm", ["nsga2", "cmopso", "mopso", "ga", "pso"])
+def test_the_same_seed_repeats_the_run(algorithm):
+    """DESIGN.md: the same seed gives the same numbers (pymoo's unseeded draws included)."""
+    n_obj = 1 if algorithm in ("ga", "pso") else 2
+
+    def problem(X):
+        F, G = schaffer(X)
+        return F[:, :n_obj], G
+
+    runs = [
+        optimize.minimize(
+            problem,
+            np.array([-5.0]),
+            np.array([5.0]),
+            n_obj,
+            1,
+            algorithm,
+            population=20,
+            generations=15,
+            seed=7,
+        )
+        for _ in range(2)
+    ]
+    np.testing.assert_array_equal(runs[0].X, runs[1].X)
+    np.testing.assert_array_equal(runs[0].F, runs[1].F)

@@ -512,15 +512,11 @@ def _direct(sub: Matrices, omega: Array) -> NDArray[np.complex128]:
 
 def _spectra(h: NDArray[np.complex128], factors: NDArray[np.complex128]) -> Array:
     """``sum_r |H L_r|^2``: (d, F, o, i) x (S, F, i, r) -> (d, S, F, o)."""
-    n_speeds, _, n_in, rank = factors.shape
-    result = np.zeros((h.shape[0], n_speeds, h.shape[1], h.shape[2]))
-    for s in range(n_speeds):
-        for r in range(rank):
-            column = factors[s, :, :, r]  # (F, i)
-            y = h[..., 0] * column[None, :, None, 0]
-            for i in range(1, n_in):
-                y += h[..., i] * column[None, :, None, i]
-            result[:, s] += y.real**2 + y.imag**2
+    # one broadcast matrix product per speed: (d, F, o, i) @ (F, i, r) -> (d, F, o, r)
+    result = np.empty((h.shape[0], factors.shape[0], h.shape[1], h.shape[2]))
+    for s in range(factors.shape[0]):
+        y = h @ factors[s][None]
+        result[:, s] = (y.real**2 + y.imag**2).sum(axis=-1)
     return result
 
 

@@ -11,6 +11,7 @@ with several objectives).
 
 from __future__ import annotations
 
+import contextlib
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
@@ -51,6 +52,31 @@ class OptimizationResult:
     history: list[dict] = field(default_factory=list)
     algorithm: str = ""
     evaluations: int = 0
+
+
+@contextlib.contextmanager
+def _unseeded_draws_from(seed: int):
+    """Make pymoo's unseeded random draws repeatable.
+
+    pymoo 0.6.2 calls some operators without the algorithm's random state (CMOPSO's survival
+    and its elite archive's truncation; MOPSO_CD's archive); they then draw from
+    ``numpy.random.default_rng()`` with fresh OS entropy, so the same seed gave different
+    Pareto fronts (measured). While the optimiser runs, an unseeded ``default_rng()`` gets
+    the next child of a ``SeedSequence(seed)`` instead; seeded calls are untouched.
+    """
+    original = np.random.default_rng
+    children = np.random.SeedSequence(seed)
+
+    def default_rng(seed_value=None):
+        if seed_value is None:
+            seed_value = children.spawn(1)[0]
+        return original(seed_value)
+
+    np.random.default_rng = default_rng
+    try:
+        yield
+    finally:
+        np.random.default_rng = original
 
 
 def _decode(bits: Array, lower: Array, upper: Array, n_bits: int) -> Array:
@@ -207,11 +233,15 @@ def minimize(
         from pymoo.algorithms.moo.mopso_cd import MOPSO_CD
 
         method = MOPSO_CD(pop_size=population)
-    # note: pymoo 0.6.2's MOPSO_CD and CMOPSO do not repeat exactly for a given seed
-    # (measured); GA, NSGA-II and PSO do
-    result = pymoo_minimize(
-        _Problem(), method, ("n_gen", generations), seed=seed, callback=_History(), verbose=False
-    )
+    with _unseeded_draws_from(seed):
+        result = pymoo_minimize(
+            _Problem(),
+            method,
+            ("n_gen", generations),
+            seed=seed,
+            callback=_History(),
+            verbose=False,
+        )
     opt = result.opt if result.opt is not None else result.pop
     x = opt.get("X")
     X = _decode(x.astype(float), lower, upper, bits) if binary else np.asarray(x, dtype=float)
