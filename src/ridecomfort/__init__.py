@@ -43,6 +43,7 @@ _LAZY_MODULES = {
     "sperling": "ridecomfort.evaluate.sperling",
     "bands": "ridecomfort.evaluate.bands",
     "units": "ridecomfort.units",
+    "rail": "ridecomfort.rail",
     "validate": "ridecomfort.validate",
 }
 
