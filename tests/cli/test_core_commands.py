@@ -145,3 +145,11 @@ def test_frf_pole_zero_map(capsys, tmp_path):
         capsys, "frf", "half_car_example", "--output", "body.z.acc", "--pzmap", str(path)
     )
     assert status == 2 and "exactly one --input" in err
+
+
+def test_models_counts_every_assembled_dof(capsys):
+    from ridecomfort import load_model
+
+    _, out, _ = run(capsys, "models", "--json")
+    for row in json.loads(out):
+        assert row["dofs"] == load_model(row["name"]).assemble().n_dofs

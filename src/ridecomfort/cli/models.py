@@ -23,7 +23,8 @@ def run(args) -> int:
         rows.append(
             {
                 "name": name,
-                "dofs": sum(len(body.dofs) for body in spec.bodies.values()),
+                # assembled: flexible-body modes and occupants' DOFs count too
+                "dofs": model.assemble().n_dofs,
                 "inputs": len(spec.inputs),
                 "description": spec.description,
             }
