@@ -271,3 +271,31 @@ def test_matrices_symmetric_and_stiffness_positive_semidefinite(document):
     assert np.linalg.eigvalsh(system.K).min() >= -1e-9 * scale
     assert np.linalg.eigvalsh(system.C).min() >= -1e-9 * max(1.0, np.abs(system.C).max())
     assert np.linalg.eigvalsh(system.M).min() > 0
+
+
+def test_inputs_may_have_dotted_names_as_design_md_writes_them():
+    document = {
+        "bodies": {"axle": {"mass": 100.0, "dofs": ["z", "roll"], "inertia": {"roll": 20.0}}},
+        "inputs": {
+            "axle1.left": {"position": [0.0, 0.8, 0.0]},
+            "axle1.right": {"position": [0.0, -0.8, 0.0]},
+        },
+        "elements": {
+            f"tyre_{side}": {
+                "kind": "spring_damper",
+                "a": {"body": "axle", "at": [0, y, 0]},
+                "b": {"input": f"axle1.{side}"},
+                "direction": "z",
+                "k": 1e5,
+            }
+            for side, y in (("left", 0.8), ("right", -0.8))
+        },
+    }
+    system = Model(document).assemble()
+    assert system.inputs == ("axle1.left", "axle1.right")
+    frf = rc.frequency_response(system, [1.0], outputs=["axle.roll.disp"])
+    assert abs(frf["axle.roll.disp", "axle1.left"][0]) > 0
+    spectra = rc.random_response(
+        system, rc.excitation.ISO8608("C"), 10.0, outputs=["axle.roll.acc"]
+    )
+    assert spectra.rms("axle.roll.acc") > 0

@@ -201,12 +201,15 @@ class ModelSpec:
 def _names(reader: Reader, document: dict, section: str) -> dict:
     table = document.get(section, {})
     table = reader.table(table, section)
+    # input names may be dotted ("axle1.left", DESIGN.md): no output name is built on them
+    forbidden = ("@",) if section == "inputs" else (".", "@")
     for name, entry in table.items():
-        if "." in name or "@" in name or not name:
+        if not name or any(mark in name for mark in forbidden):
             raise reader.error(
                 f"{section}.{name}",
-                "names may not be empty or contain '.' or '@' (they start "
-                "the dotted parameter and output names)",
+                "names may not be empty or contain "
+                + " or ".join(f"'{mark}'" for mark in forbidden)
+                + " (they start the dotted parameter and output names)",
             )
         reader.table(entry, f"{section}.{name}")
     return table
