@@ -306,34 +306,70 @@ def compiled_loop():
     return loop
 
 
+#: fast-math flags for the modal recursion: reassociation and fused multiply-add let the
+#: loop over modes vectorise; NaN and inf keep their meaning (no 'nnan', 'ninf')
+_MODAL_FASTMATH = {"nsz", "arcp", "contract", "afn", "reassoc"}
+
+
 @lru_cache(maxsize=1)
-def compiled_modal_filter():
-    """Jitted modal recursion for the exact linear solver (time_linear.py):
-    ``z_{k+1} = lambda z_k + S w_k + E w_{k+1}``, ``y_{k} = Re(P z_k)``, from ``z_0 = 0``."""
+def compiled_modal_recursion():
+    """Jitted modal recursion of the exact linear solver (time_linear.py).
+
+    ``z_{k+1} = lambda z_k + S w_k + E w_{k+1}`` from ``z_0 = 0`` for all modes in one loop
+    over samples, in real arithmetic (real and imaginary parts as separate arrays, so the
+    loop over modes vectorises). ``project`` returns the outputs ``Re(P z)`` accumulated
+    as it goes (few outputs); ``store`` returns ``z`` time-major as interleaved
+    (re, im) pairs for one matrix product afterwards (many outputs).
+    """
     import numba
 
-    @numba.njit(cache=True)
-    def modal_filter(eigenvalues, start, end, w, projection):
-        n_modes, n_inputs = start.shape
-        n_outputs = projection.shape[0]
-        n_t = w.shape[1]
-        y = np.zeros((n_outputs, n_t))
-        z = np.zeros(n_modes, dtype=np.complex128)
-        for k in range(n_t - 1):
+    @numba.njit(cache=True, fastmath=_MODAL_FASTMATH)
+    def advance(k, w, lr, li, sr, si, er, ei, zr, zi, gr, gi):
+        n_in, n_modes = sr.shape
+        for j in range(n_modes):
+            gr[j] = lr[j] * zr[j] - li[j] * zi[j]
+            gi[j] = lr[j] * zi[j] + li[j] * zr[j]
+        for i in range(n_in):
+            now, later = w[k, i], w[k + 1, i]
             for j in range(n_modes):
-                g = 0j
-                for i in range(n_inputs):
-                    g += start[j, i] * w[i, k] + end[j, i] * w[i, k + 1]
-                z[j] = eigenvalues[j] * z[j] + g
-            for o in range(n_outputs):
+                gr[j] += sr[i, j] * now + er[i, j] * later
+                gi[j] += si[i, j] * now + ei[i, j] * later
+        for j in range(n_modes):
+            zr[j] = gr[j]
+            zi[j] = gi[j]
+
+    @numba.njit(cache=True, fastmath=_MODAL_FASTMATH)
+    def project(lr, li, sr, si, er, ei, w, pr, pi):
+        n_modes = lr.shape[0]
+        n_t = w.shape[0]
+        n_out = pr.shape[0]
+        y = np.zeros((n_out, n_t))
+        zr, zi = np.zeros(n_modes), np.zeros(n_modes)
+        gr, gi = np.zeros(n_modes), np.zeros(n_modes)
+        for k in range(n_t - 1):
+            advance(k, w, lr, li, sr, si, er, ei, zr, zi, gr, gi)
+            for o in range(n_out):
                 total = 0.0
                 for j in range(n_modes):
-                    value = projection[o, j] * z[j]
-                    total += value.real
+                    total += pr[o, j] * zr[j] - pi[o, j] * zi[j]
                 y[o, k + 1] = total
         return y
 
-    return modal_filter
+    @numba.njit(cache=True, fastmath=_MODAL_FASTMATH)
+    def store(lr, li, sr, si, er, ei, w):
+        n_modes = lr.shape[0]
+        n_t = w.shape[0]
+        z = np.zeros((n_t, 2 * n_modes))
+        zr, zi = np.zeros(n_modes), np.zeros(n_modes)
+        gr, gi = np.zeros(n_modes), np.zeros(n_modes)
+        for k in range(n_t - 1):
+            advance(k, w, lr, li, sr, si, er, ei, zr, zi, gr, gi)
+            for j in range(n_modes):
+                z[k + 1, 2 * j] = zr[j]
+                z[k + 1, 2 * j + 1] = zi[j]
+        return z
+
+    return project, store
 
 
 def encode_laws(laws) -> tuple:

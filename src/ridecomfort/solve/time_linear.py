@@ -34,12 +34,15 @@ import numpy as np
 import scipy.linalg
 import scipy.signal
 from numpy.typing import NDArray
-from threadpoolctl import threadpool_limits
 
+from ridecomfort._threads import single_blas_thread
 from ridecomfort.errors import ModelError, unknown
 from ridecomfort.model.system import LinearSystem, StateSpace
 
 Hold = Literal["linear", "constant"]
+#: up to this many outputs the compiled recursion accumulates them as it goes; more are
+#: one matrix product over the stored modal history
+MAX_FUSED_OUTPUTS = 16
 
 
 class TimeStepWarning(UserWarning):
@@ -133,15 +136,30 @@ def _modal_outputs(phi, gamma_start, gamma_end, w, c_matrix) -> NDArray[np.float
     from ridecomfort.solve import _newmark_kernel
 
     if _newmark_kernel.available():
-        # compiled: all modes advance together, outputs accumulate as they go
-        return _newmark_kernel.compiled_modal_filter()(
-            np.ascontiguousarray(eigenvalues[keep]),
-            np.ascontiguousarray(start),
-            np.ascontiguousarray(end),
-            np.ascontiguousarray(w),
-            np.ascontiguousarray(projection),
-        )
-    # numpy/scipy: one first-order filter per mode; the forcing by real matrix products
+        # compiled: all modes advance together in one loop over samples
+        project, store = _newmark_kernel.compiled_modal_recursion()
+        lam = eigenvalues[keep]
+        parts = [
+            np.ascontiguousarray(part)
+            for part in (
+                lam.real,
+                lam.imag,
+                start.real.T,
+                start.imag.T,
+                end.real.T,
+                end.imag.T,
+                w.T,
+            )
+        ]
+        if projection.shape[0] <= MAX_FUSED_OUTPUTS:
+            return project(
+                *parts, np.ascontiguousarray(projection.real), np.ascontiguousarray(projection.imag)
+            )
+        interleaved = np.empty((2 * keep.size, projection.shape[0]))
+        interleaved[0::2] = projection.real.T
+        interleaved[1::2] = -projection.imag.T
+        return (store(*parts) @ interleaved).T  # Re(P z) as one real product
+    # scipy: one first-order filter per mode, the forcing by real matrix products
     stacked = np.hstack([start, end])
     samples = np.vstack([w[:, :-1], w[:, 1:]])
     forcing = stacked.real @ samples + 1j * (stacked.imag @ samples)
@@ -211,7 +229,7 @@ def linear_time_response(
         raise ModelError("the time base must be uniform")
     w = np.vstack([displacement, velocity])  # (2 m, n_t)
     # small matrices: OpenBLAS threads cost more than they give on 2 cores
-    with threadpool_limits(1):
+    with single_blas_thread():
         phi, gamma_start, gamma_end = discretise(space.A, space.B, dt, hold)
         modal = _modal_outputs(phi, gamma_start, gamma_end, w, space.C)
         if modal is not None:

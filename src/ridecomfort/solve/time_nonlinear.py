@@ -33,8 +33,8 @@ from typing import Literal
 
 import numpy as np
 from numpy.typing import NDArray
-from threadpoolctl import threadpool_limits
 
+from ridecomfort._threads import single_blas_thread
 from ridecomfort.errors import ModelError, unknown
 from ridecomfort.model.system import LinearSystem
 
@@ -149,7 +149,7 @@ def nonlinear_time_response(
     use_numba = engine == "numba" or (engine == "auto" and _newmark_kernel.available())
     if use_numba:
         loop = _newmark_kernel.compiled_loop()
-        with threadpool_limits(1):
+        with single_blas_thread():
             q, v, a, law_history, failed = loop(
                 np.ascontiguousarray(mass),
                 np.ascontiguousarray(damping),
@@ -176,7 +176,7 @@ def nonlinear_time_response(
                 "(higher fs) or, for friction, a larger regularisation_velocity"
             )
         return _outputs(system, outputs, q, v, a, displacement, velocity, law_history)
-    with threadpool_limits(1):
+    with single_blas_thread():
         forces, _ = law_forces(q[:, 0], v[:, 0], 0)
         a[:, 0] = np.linalg.solve(mass, external[:, 0] - rows_t @ forces)
         law_history[:, 0] = forces
