@@ -44,18 +44,28 @@ def register(subparsers) -> None:
 
 
 def run(args) -> int:
-    from ridecomfort.evaluate import iso2631
-    from ridecomfort.evaluate.measured import read_accelerometer
-    from ridecomfort.units import to_si
+    from ridecomfort._table_io import prefetch_text_table
 
-    daily = (
-        to_si(args.duration_per_day, "time", field="--duration-per-day")
-        if args.duration_per_day is not None
-        else iso2631.REFERENCE_DURATION
-    )
-    fs = to_si(args.fs, "frequency", field="--fs") if args.fs is not None else None
-    axes = [axis.strip() for axis in args.axes.split(",")] if args.axes else None
-    recording = read_accelerometer(args.file, fs=fs, units=args.units, axes=axes)
+    # a long text record is parsed in a child process while the filters are imported
+    pending = prefetch_text_table(args.file)
+    try:
+        from ridecomfort.evaluate import iso2631
+        from ridecomfort.evaluate.measured import read_accelerometer
+        from ridecomfort.units import to_si
+
+        daily = (
+            to_si(args.duration_per_day, "time", field="--duration-per-day")
+            if args.duration_per_day is not None
+            else iso2631.REFERENCE_DURATION
+        )
+        fs = to_si(args.fs, "frequency", field="--fs") if args.fs is not None else None
+        axes = [axis.strip() for axis in args.axes.split(",")] if args.axes else None
+        recording = read_accelerometer(
+            args.file, fs=fs, units=args.units, axes=axes, prefetched=pending
+        )
+    finally:
+        if pending is not None:
+            pending.discard()  # no-op once its result was taken
     rating = iso2631.rate(recording.channels, recording.fs, args.position, daily)
     if args.json:
         print_json({"file": args.file, "fs": recording.fs, **rating.to_dict()})

@@ -29,6 +29,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy import signal as _signal
 
+from ridecomfort._table_io import read_text_table as _read_text
 from ridecomfort.errors import ModelError, unknown
 from ridecomfort.evaluate import _validate
 from ridecomfort.evaluate.iso2631 import AXES
@@ -90,59 +91,6 @@ def _unit_factor(units: str, source: str) -> float:
     return to_si(f"1 {text}", "acceleration", source=source, field="units")
 
 
-def _split(line: str, delimiter: str | None) -> list[str]:
-    return [part for part in (line.split(delimiter) if delimiter else line.split()) if part != ""]
-
-
-def _is_number(text: str) -> bool:
-    try:
-        float(text)
-    except ValueError:
-        return False
-    return True
-
-
-def _read_text(path: Path, source: str) -> tuple[list[str] | None, NDArray[np.float64]]:
-    with path.open("r", encoding="utf-8", errors="replace") as handle:
-        first = ""
-        skipped = 0
-        for line in handle:
-            skipped += 1
-            if line.strip() and not line.lstrip().startswith("#"):
-                first = line
-                break
-        second = ""
-        for line in handle:
-            if line.strip() and not line.lstrip().startswith("#"):
-                second = line
-                break
-    if not first:
-        raise ModelError("the file holds no data", source=source)
-    sample = second or first
-    delimiter = next((d for d in (",", ";", "\t") if d in sample), None)
-    fields = _split(first.strip(), delimiter)
-    header = None if all(_is_number(field) for field in fields) else fields
-    try:
-        data = np.loadtxt(
-            path,
-            delimiter=delimiter,
-            skiprows=skipped if header else skipped - 1,
-            comments="#",
-            ndmin=2,
-            dtype=np.float64,
-        )
-    except ValueError as error:
-        raise ModelError(f"cannot read the table: {error}", source=source) from None
-    if data.size == 0:
-        raise ModelError("the file holds a header but no samples", source=source)
-    if header is not None and len(header) != data.shape[1]:
-        raise ModelError(
-            f"the header names {len(header)} columns, the rows have {data.shape[1]}",
-            source=source,
-        )
-    return header, data
-
-
 def _check_time(time: NDArray[np.float64], source: str) -> tuple[float, float]:
     """Return (fs, start) of uniform, increasing time stamps or raise ModelError."""
     if time.size < 2:
@@ -178,6 +126,7 @@ def read_accelerometer(
     fs: float | None = None,
     units: str = "m/s^2",
     axes: list[str] | tuple[str, ...] | None = None,
+    prefetched=None,
 ) -> Recording:
     """Read an accelerometer file into a :class:`Recording`.
 
@@ -194,6 +143,10 @@ def read_accelerometer(
         Axis name of each data column in order (``["x", "y", "z"]``), or, when the header
         already names the columns by axis, the subset to keep. Default: the header's axis
         names, else ``x, y, z`` for up to three columns.
+    prefetched
+        A text table already being parsed, from
+        :func:`ridecomfort._table_io.prefetch_text_table` (the ``rate`` command parses a
+        large file in a child process while it imports the filters).
 
     Returns
     -------
@@ -222,7 +175,7 @@ def read_accelerometer(
         if data.shape[0] < data.shape[1]:
             data = data.T
     elif suffix in _TEXT_SUFFIXES:
-        header, data = _read_text(file, source)
+        header, data = prefetched.result() if prefetched is not None else _read_text(file, source)
     else:
         raise ModelError(
             f"unknown file type '{suffix}'; valid: .csv, .txt, .tsv, .dat, .npy, .npz",

@@ -67,6 +67,7 @@ import scipy.signal
 import scipy.stats
 from numpy.typing import ArrayLike, NDArray
 
+from ridecomfort._table_io import read_text_table
 from ridecomfort.errors import ModelError, unknown
 from ridecomfort.evaluate import _validate
 from ridecomfort.evaluate.measured import Recording
@@ -128,7 +129,7 @@ def read_channels(path: str | Path, *, fs: float | None = None) -> Recording:
             data = data.T
         header = None
     elif suffix in measured._TEXT_SUFFIXES:
-        header, data = measured._read_text(file, source)
+        header, data = read_text_table(file, source)
     else:
         raise ModelError(
             f"unknown file type '{suffix}'; valid: .csv, .txt, .tsv, .dat, .npy, .npz",

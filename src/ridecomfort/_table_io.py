@@ -1,0 +1,147 @@
+"""Numeric text tables: the parser of measured-data files, and a prefetch that parses a large
+file in a forked child process while the parent goes on (the ``rate`` command imports the
+weighting filters, about 0.6 s, meanwhile).
+
+Light on purpose: numpy only, so the prefetch can start before the heavy imports.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import tempfile
+from pathlib import Path
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ridecomfort.errors import ModelError
+
+#: files smaller than this are parsed in-process (a fork costs more than it saves)
+PREFETCH_MINIMUM_BYTES = 8 * 2**20
+
+
+def _split(line: str, delimiter: str | None) -> list[str]:
+    return [part for part in (line.split(delimiter) if delimiter else line.split()) if part != ""]
+
+
+def _is_number(text: str) -> bool:
+    try:
+        float(text)
+    except ValueError:
+        return False
+    return True
+
+
+def read_text_table(path: Path, source: str) -> tuple[list[str] | None, NDArray[np.float64]]:
+    with path.open("r", encoding="utf-8", errors="replace") as handle:
+        first = ""
+        skipped = 0
+        for line in handle:
+            skipped += 1
+            if line.strip() and not line.lstrip().startswith("#"):
+                first = line
+                break
+        second = ""
+        for line in handle:
+            if line.strip() and not line.lstrip().startswith("#"):
+                second = line
+                break
+    if not first:
+        raise ModelError("the file holds no data", source=source)
+    sample = second or first
+    delimiter = next((d for d in (",", ";", "\t") if d in sample), None)
+    fields = _split(first.strip(), delimiter)
+    header = None if all(_is_number(field) for field in fields) else fields
+    try:
+        data = np.loadtxt(
+            path,
+            delimiter=delimiter,
+            skiprows=skipped if header else skipped - 1,
+            comments="#",
+            ndmin=2,
+            dtype=np.float64,
+        )
+    except ValueError as error:
+        raise ModelError(f"cannot read the table: {error}", source=source) from None
+    if data.size == 0:
+        raise ModelError("the file holds a header but no samples", source=source)
+    if header is not None and len(header) != data.shape[1]:
+        raise ModelError(
+            f"the header names {len(header)} columns, the rows have {data.shape[1]}",
+            source=source,
+        )
+    return header, data
+
+
+class PendingTable:
+    """A text table being parsed by a forked child; :meth:`result` waits for it.
+
+    The child writes the array as ``.npy`` to a temporary file (on ``/dev/shm`` where it
+    exists) and the header through a pipe. If it fails for any reason the parent parses the
+    file itself, so errors are exactly those of :func:`read_text_table`.
+    """
+
+    def __init__(self, path: Path, source: str, pid: int, reader: int, target: str):
+        self.path, self.source = path, source
+        self._pid, self._reader, self._target = pid, reader, target
+
+    def _wait(self) -> tuple[bytes, int]:
+        with os.fdopen(self._reader, "rb") as pipe:
+            message = pipe.read()
+        _, status = os.waitpid(self._pid, 0)
+        return message, status
+
+    def discard(self) -> None:
+        """Wait for the child and remove its file without using the result."""
+        if self._pid is None:
+            return
+        self._wait()
+        self._pid = None
+        if os.path.exists(self._target):
+            os.unlink(self._target)
+
+    def result(self) -> tuple[list[str] | None, NDArray[np.float64]]:
+        message, status = self._wait()
+        self._pid = None
+        try:
+            if status == 0 and message:
+                header = json.loads(message.decode("utf-8"))
+                data = np.load(self._target, mmap_mode="c")  # copy-on-write, no upfront copy
+                return header, data
+        finally:
+            if os.path.exists(self._target):
+                os.unlink(self._target)  # a mapped file stays readable after unlink
+        return read_text_table(self.path, self.source)
+
+
+def prefetch_text_table(path: str | Path) -> PendingTable | None:
+    """Start parsing a large numeric text file in a child process, or ``None`` (small
+    files, other formats, or no ``os.fork`` on this platform)."""
+    file = Path(path)
+    if not hasattr(os, "fork") or file.suffix.lower() not in {".csv", ".txt", ".tsv", ".dat"}:
+        return None
+    try:
+        if file.stat().st_size < PREFETCH_MINIMUM_BYTES:
+            return None
+    except OSError:
+        return None
+    folder = "/dev/shm" if os.path.isdir("/dev/shm") else None
+    handle, target = tempfile.mkstemp(suffix=".npy", dir=folder)
+    os.close(handle)
+    reader, writer = os.pipe()
+    pid = os.fork()
+    if pid == 0:  # child: parse, save, report the header, leave without cleanup handlers
+        os.close(reader)
+        code = 1
+        try:
+            header, data = read_text_table(file, str(file))
+            np.save(target, data)
+            os.write(writer, json.dumps(header).encode("utf-8"))
+            code = 0
+        except BaseException:  # the parent reparses and reports the error itself
+            pass
+        finally:
+            os._exit(code)
+    os.close(writer)
+    return PendingTable(file, str(file), pid, reader, target)
