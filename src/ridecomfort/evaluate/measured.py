@@ -120,6 +120,62 @@ def _check_time(time: NDArray[np.float64], source: str) -> tuple[float, float]:
     return 1.0 / interval, float(time[0])
 
 
+def load_table(
+    file: Path, fs: float | None, prefetched=None
+) -> tuple[list[str] | None, NDArray[np.float64], float | None]:
+    """``(header, samples x columns, fs)`` of a text table, ``.npy`` or ``.npz`` file, with
+    non-finite samples refused; `fs` comes back from an ``.npz`` that stores it."""
+    source = str(file)
+    if not file.exists():
+        raise ModelError("file not found", source=source)
+    if file.is_dir():
+        raise ModelError("is a directory, expected a file", source=source)
+    suffix = file.suffix.lower()
+    header: list[str] | None
+    if suffix == ".npz":
+        header, data, fs = _read_npz(file, source, fs)
+    elif suffix == ".npy":
+        header, data = None, np.atleast_2d(np.load(file, allow_pickle=False).astype(np.float64))
+        if data.ndim != 2:
+            raise ModelError("a .npy file must hold a 2-D array (samples x columns)", source=source)
+        if data.shape[0] < data.shape[1]:
+            data = data.T
+    elif suffix in _TEXT_SUFFIXES:
+        header, data = prefetched.result() if prefetched is not None else _read_text(file, source)
+    else:
+        raise ModelError(
+            f"unknown file type '{suffix}'; valid: .csv, .txt, .tsv, .dat, .npy, .npz",
+            source=source,
+        )
+    if not np.isfinite(data).all():
+        _report_nonfinite(data, source)
+    return header, data, fs
+
+
+def time_base(
+    data: NDArray[np.float64], time_index: int | None, fs: float | None, source: str
+) -> tuple[float, float]:
+    """``(fs, start time)`` from the time column (checked against a given `fs`) or from
+    `fs` alone; ModelError when there is neither."""
+    start = 0.0
+    if time_index is not None:
+        rate, start = _check_time(data[:, time_index], source)
+        if fs is not None and abs(rate - fs) > 1e-3 * fs:
+            raise ModelError(
+                f"the time column gives {rate:.6g} Hz, the sampling rate given is {fs:g} Hz",
+                source=source,
+                field="fs",
+            )
+        fs = rate
+    if fs is None:
+        raise ModelError(
+            "no time column (a header column named t or time) and no sampling rate given; "
+            "give the sampling rate (--fs)",
+            source=source,
+        )
+    return _validate.sampling_rate(fs), start
+
+
 def read_accelerometer(
     path: str | Path,
     *,
@@ -160,52 +216,14 @@ def read_accelerometer(
     """
     file = Path(path)
     source = str(file)
-    if not file.exists():
-        raise ModelError("file not found", source=source)
-    if file.is_dir():
-        raise ModelError("is a directory, expected a file", source=source)
-    suffix = file.suffix.lower()
-    header: list[str] | None
-    if suffix == ".npz":
-        header, data, fs = _read_npz(file, source, fs)
-    elif suffix == ".npy":
-        header, data = None, np.atleast_2d(np.load(file, allow_pickle=False).astype(np.float64))
-        if data.ndim != 2:
-            raise ModelError("a .npy file must hold a 2-D array (samples x columns)", source=source)
-        if data.shape[0] < data.shape[1]:
-            data = data.T
-    elif suffix in _TEXT_SUFFIXES:
-        header, data = prefetched.result() if prefetched is not None else _read_text(file, source)
-    else:
-        raise ModelError(
-            f"unknown file type '{suffix}'; valid: .csv, .txt, .tsv, .dat, .npy, .npz",
-            source=source,
-        )
-    if not np.isfinite(data).all():
-        _report_nonfinite(data, source)
+    header, data, fs = load_table(file, fs, prefetched)
     names = [_normalise(name) for name in header] if header else None
     time_index = None
     if names:
         time_index = next((i for i, name in enumerate(names) if name in TIME_NAMES), None)
     elif fs is None:
         time_index = 0
-    start = 0.0
-    if time_index is not None:
-        rate, start = _check_time(data[:, time_index], source)
-        if fs is not None and abs(rate - fs) > 1e-3 * fs:
-            raise ModelError(
-                f"the time column gives {rate:.6g} Hz, the sampling rate given is {fs:g} Hz",
-                source=source,
-                field="fs",
-            )
-        fs = rate
-    if fs is None:
-        raise ModelError(
-            "no time column (a header column named t or time) and no sampling rate given; "
-            "give the sampling rate (--fs)",
-            source=source,
-        )
-    fs = _validate.sampling_rate(fs)
+    fs, start = time_base(data, time_index, fs, source)
     columns = [i for i in range(data.shape[1]) if i != time_index]
     column_names = [names[i] for i in columns] if names else None
     selected = _select_axes(column_names, columns, axes, source)

@@ -67,7 +67,6 @@ import scipy.signal
 import scipy.stats
 from numpy.typing import ArrayLike, NDArray
 
-from ridecomfort._table_io import read_text_table
 from ridecomfort.errors import ModelError, unknown
 from ridecomfort.evaluate import _validate
 from ridecomfort.evaluate.measured import Recording
@@ -114,29 +113,7 @@ def read_channels(path: str | Path, *, fs: float | None = None) -> Recording:
 
     file = Path(path)
     source = str(file)
-    if not file.exists():
-        raise ModelError("file not found", source=source)
-    if file.is_dir():
-        raise ModelError("is a directory, expected a file", source=source)
-    suffix = file.suffix.lower()
-    if suffix == ".npz":
-        header, data, fs = measured._read_npz(file, source, fs)
-    elif suffix == ".npy":
-        data = np.load(file, allow_pickle=False).astype(np.float64)
-        if data.ndim != 2:
-            raise ModelError("a .npy file must hold a 2-D array (samples x columns)", source=source)
-        if data.shape[0] < data.shape[1]:
-            data = data.T
-        header = None
-    elif suffix in measured._TEXT_SUFFIXES:
-        header, data = read_text_table(file, source)
-    else:
-        raise ModelError(
-            f"unknown file type '{suffix}'; valid: .csv, .txt, .tsv, .dat, .npy, .npz",
-            source=source,
-        )
-    if not np.isfinite(data).all():
-        measured._report_nonfinite(data, source)
+    header, data, fs = measured.load_table(file, fs)
     names = (
         [name.strip().strip('"').strip("'") for name in header]
         if header
@@ -146,23 +123,7 @@ def read_channels(path: str | Path, *, fs: float | None = None) -> Recording:
         (i for i, name in enumerate(names) if measured._normalise(name) in measured.TIME_NAMES),
         None,
     )
-    start = 0.0
-    if time_index is not None:
-        rate, start = measured._check_time(data[:, time_index], source)
-        if fs is not None and abs(rate - fs) > 1e-3 * fs:
-            raise ModelError(
-                f"the time column gives {rate:.6g} Hz, the sampling rate given is {fs:g} Hz",
-                source=source,
-                field="fs",
-            )
-        fs = rate
-    if fs is None:
-        raise ModelError(
-            "no time column (a header column named t or time) and no sampling rate given; "
-            "give the sampling rate (--fs)",
-            source=source,
-        )
-    fs = _validate.sampling_rate(fs)
+    fs, start = measured.time_base(data, time_index, fs, source)
     if len(set(names)) != len(names):
         raise ModelError("a column name appears twice in the header", source=source)
     channels = {name: data[:, i] for i, name in enumerate(names) if i != time_index}
