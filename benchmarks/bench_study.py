@@ -58,10 +58,11 @@ def rates(model: str, designs: int, points: int, workers: int) -> None:
         f"{model:20s} {points:5d} pts  one-by-one {single:8.0f}/s  batched 1 core {batched:8.0f}/s"
     )
     if workers > 1:
-        with Engine(
-            evaluator, None, block=max(designs // (4 * workers), 100), workers=workers
-        ) as engine:
-            engine.evaluate(X[: 2 * workers], "warm-up")
+        block = max(designs // (4 * workers), 100)
+        with Engine(evaluator, None, block=block, workers=workers) as engine:
+            # one block per worker first: each worker imports and rebuilds the study once
+            warm = np.random.default_rng(1).uniform(0.5, 2.0, (block * workers, 2))
+            engine.evaluate(warm, "warm-up")
             start = time.perf_counter()
             engine.evaluate(X, "bench")
             pooled = designs / (time.perf_counter() - start)
