@@ -273,7 +273,9 @@ class Evaluator:
                     else:
                         value = np.sqrt(term_ms(response.terms[0]))
                     if response.kind == "vdv":
-                        value = 3.0**0.25 * value * response.duration**0.25
+                        from ridecomfort.evaluate.iso2631 import gaussian_vdv
+
+                        value = gaussian_vdv(value, response.duration)
                     if response.kind == "tyre_load" and response.relative:
                         row = self._static_names.index(f"{response.element}.force")
                         value = value / np.abs(static[:, row])[:, None]
